@@ -1,0 +1,26 @@
+// Subcommands of the deepcap program; each is a thin layer over the library. Flags are parsed by
+// main() before a command runs. Commands throw deepcap::Error on bad input; main() prints it on
+// one line and exits non-zero.
+#pragma once
+
+#include <string>
+
+#include <gflags/gflags.h>
+
+#include "io/character_io.h"
+#include "model/character.h"
+#include "model/motion.h"
+
+DECLARE_string(character);
+DECLARE_string(landmarks);
+DECLARE_string(marker_convention);
+
+namespace deepcap {
+
+int RunInfo();
+int RunPose();
+
+// The character named by --character (with --landmarks and --marker_convention).
+Character LoadCharacterFromFlags();
+
+}  // namespace deepcap

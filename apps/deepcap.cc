@@ -1,0 +1,87 @@
+// deepcap: dense human performance capture toolkit. Usage: deepcap <command> [--flags].
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "apps/commands.h"
+#include "core/error.h"
+
+DEFINE_string(character, "", "character: a Skeletool .character or an assimp rigged file");
+DEFINE_string(landmarks, "", "landmark JSON (default: datasets/characters/<name>.landmarks.json)");
+DEFINE_string(marker_convention, "auto", "marker offsets in .skeleton: auto, local or global");
+
+namespace deepcap {
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)();
+  const char* help;
+};
+
+const Command kCommands[] = {
+    {"info", RunInfo, "print a character's statistics as JSON (--character)"},
+    {"pose", RunPose,
+     "pose a character or BVH skeleton through a motion; write joints, markers, landmarks"},
+};
+
+void PrintUsage() {
+  std::fprintf(stderr, "usage: deepcap <command> [--flags]   (deepcap <command> --help)\ncommands:\n");
+  for (const Command& c : kCommands) std::fprintf(stderr, "  %-12s %s\n", c.name, c.help);
+}
+
+}  // namespace
+
+Character LoadCharacterFromFlags() {
+  if (FLAGS_character.empty()) throw Error("--character: expected a path");
+  CharacterOptions options;
+  options.landmarks_path = FLAGS_landmarks;
+  if (FLAGS_marker_convention == "local") {
+    options.marker_convention = MarkerConvention::kParentLocal;
+  } else if (FLAGS_marker_convention == "global") {
+    options.marker_convention = MarkerConvention::kRestGlobal;
+  } else if (FLAGS_marker_convention != "auto") {
+    throw Error("--marker_convention: expected auto, local or global, found '" +
+                FLAGS_marker_convention + "'");
+  }
+  return LoadCharacter(FLAGS_character, options);
+}
+
+}  // namespace deepcap
+
+int main(int argc, char** argv) {
+  using namespace deepcap;
+  if (argc < 2 || argv[1][0] == '-') {
+    PrintUsage();
+    return argc < 2 ? 1 : (std::strcmp(argv[1], "--help") == 0 ? 0 : 1);
+  }
+  const std::string name = argv[1];
+  const Command* command = nullptr;
+  for (const Command& c : kCommands) {
+    if (name == c.name) command = &c;
+  }
+  if (!command) {
+    std::fprintf(stderr, "deepcap: unknown command '%s'\n", name.c_str());
+    PrintUsage();
+    return 1;
+  }
+  // Drop the command name so gflags sees only flags.
+  argv[1] = argv[0];
+  int flag_argc = argc - 1;
+  char** flag_argv = argv + 1;
+  gflags::SetUsageMessage(std::string("deepcap ") + command->name + ": " + command->help);
+  gflags::ParseCommandLineFlags(&flag_argc, &flag_argv, true);
+  if (flag_argc > 1) {
+    std::fprintf(stderr, "deepcap %s: unexpected argument '%s'\n", command->name, flag_argv[1]);
+    return 1;
+  }
+  try {
+    return command->run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "deepcap %s: error: %s\n", command->name, e.what());
+    return 1;
+  }
+}

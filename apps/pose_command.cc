@@ -1,0 +1,109 @@
+// deepcap pose --character=PATH --motion=PATH [--frames=...] [--joints_out=F.json]
+//              [--markers_out=F.json] [--landmarks_out=F.json]
+// Poses a character (or, for a BVH without --character, the BVH's own skeleton) and writes
+// {"<frame>": {"<name>": [x, y, z]}} in world millimetres.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "apps/commands.h"
+#include "core/error.h"
+#include "core/frame_selection.h"
+#include "io/assimp_character.h"
+#include "io/bvh.h"
+#include "io/points_json.h"
+#include "io/skeletool_motion.h"
+#include "model/kinematics.h"
+
+DEFINE_string(motion, "", "motion: a Skeletool .motion, a .bvh, or the character's own assimp file");
+DEFINE_string(frames, "", "frames to pose: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
+DEFINE_string(joints_out, "", "write joint positions (JSON)");
+DEFINE_string(markers_out, "", "write marker positions (JSON)");
+DEFINE_string(landmarks_out, "", "write landmark positions (JSON)");
+
+namespace deepcap {
+namespace {
+
+std::string Extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+int RunPose() {
+  if (FLAGS_motion.empty()) throw Error("--motion: expected a path");
+  const std::string motion_ext = Extension(FLAGS_motion);
+  std::optional<Character> character;
+  Skeleton skeleton;
+  Motion motion;
+  if (!FLAGS_character.empty()) {
+    character = LoadCharacterFromFlags();
+    skeleton = character->skeleton;
+    if (motion_ext == ".motion") {
+      motion = ReadSkeletoolMotion(FLAGS_motion, skeleton.NumDofs());
+    } else if (motion_ext == ".bvh") {
+      throw Error(FLAGS_motion + ": posing a character with a BVH needs retargeting; "
+                  "run without --character to pose the BVH's own skeleton");
+    } else {
+      motion = ReadAssimpAnimation(FLAGS_motion, *character);
+    }
+  } else if (motion_ext == ".bvh") {
+    Bvh bvh = ReadBvh(FLAGS_motion);
+    skeleton = std::move(bvh.skeleton);
+    motion = std::move(bvh.motion);
+  } else {
+    throw Error("--character: expected a path (only a .bvh motion poses without a character)");
+  }
+  const std::vector<int> frames = ParseFrameSelection(FLAGS_frames, motion.NumFrames());
+
+  FramePoints joints, markers, landmarks;
+  std::vector<RigidTransformd> world_from_joint;
+  std::vector<Eigen::Vector3d> points;
+  const auto start = std::chrono::steady_clock::now();
+  for (int f : frames) {
+    ComputeWorldFromJoint(skeleton, motion.frames[f].data(), &world_from_joint);
+    NamedPoints& j = joints[f];
+    for (int k = 0; k < skeleton.NumJoints(); ++k)
+      j.emplace_back(skeleton.joints[k].name, world_from_joint[k].translation);
+    MarkerPositions(skeleton, world_from_joint, &points);
+    NamedPoints& m = markers[f];
+    for (int k = 0; k < skeleton.NumMarkers(); ++k) m.emplace_back(skeleton.markers[k].name, points[k]);
+    if (character) {
+      LandmarkPositions(skeleton, character->landmarks, world_from_joint, &points);
+      NamedPoints& l = landmarks[f];
+      for (int k = 0; k < character->landmarks.Size(); ++k)
+        l.emplace_back(character->landmarks.landmarks[k].name, points[k]);
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!FLAGS_joints_out.empty()) WriteFramePoints(FLAGS_joints_out, joints);
+  if (!FLAGS_markers_out.empty()) WriteFramePoints(FLAGS_markers_out, markers);
+  if (!FLAGS_landmarks_out.empty()) {
+    if (!character) throw Error("--landmarks_out: landmarks need --character");
+    WriteFramePoints(FLAGS_landmarks_out, landmarks);
+  }
+
+  std::printf("posed %zu of %d frames (%d joints, %d markers, %d landmarks) in %.3f ms\n",
+              frames.size(), motion.NumFrames(), skeleton.NumJoints(), skeleton.NumMarkers(),
+              character ? character->landmarks.Size() : 0, seconds * 1e3);
+  // A short table of where the body is: the lowest and highest joint per frame.
+  const size_t shown = std::min<size_t>(frames.size(), 5);
+  std::printf("%8s %28s %10s %10s\n", "frame", "root (mm)", "min y", "max y");
+  for (size_t i = 0; i < shown; ++i) {
+    const NamedPoints& j = joints[frames[i]];
+    double lo = 1e300, hi = -1e300;
+    for (const auto& [name, p] : j) {
+      lo = std::min(lo, p[1]);
+      hi = std::max(hi, p[1]);
+    }
+    const Eigen::Vector3d& root = j.front().second;
+    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", frames[i], root[0], root[1], root[2], lo, hi);
+  }
+  return 0;
+}
+
+}  // namespace deepcap

@@ -1,0 +1,24 @@
+# Layers in dependency order: core <- model <- io <- layers (DESIGN.md section 1).
+# Each layer only links the layers before it.
+function(deepcap_layer name)
+  cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)
+  if(NOT srcs)  # a header-only layer
+    add_library(deepcap_${name} INTERFACE)
+    target_include_directories(deepcap_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(deepcap_${name} INTERFACE ${L_DEPS})
+    return()
+  endif()
+  add_library(deepcap_${name} STATIC ${srcs})
+  target_include_directories(deepcap_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(deepcap_${name} PUBLIC ${L_DEPS})
+  target_compile_options(deepcap_${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+deepcap_layer(core DEPS Eigen3::Eigen)
+deepcap_layer(model DEPS deepcap_core)
+deepcap_layer(io DEPS deepcap_model assimp::assimp nlohmann_json::nlohmann_json
+              opencv_core opencv_imgcodecs)
+deepcap_layer(layers DEPS deepcap_io Ceres::ceres)
+# Lets readers find the project's own data (default landmark files) from any working directory.
+target_compile_definitions(deepcap_io PRIVATE DEEPCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,69 @@
+#include "io/assimp_scene.h"
+
+#include <algorithm>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace deepcap {
+
+const aiScene* ImportScene(Assimp::Importer* importer, const std::string& path, unsigned flags,
+                           bool require_meshes) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw Error(path + ": cannot open file for reading");
+  const aiScene* scene = importer->ReadFile(path, flags);
+  if (scene == nullptr || scene->mRootNode == nullptr)
+    throw Error(path + ": expected a scene assimp can read, found an error: " +
+                importer->GetErrorString());
+  if (require_meshes && scene->mNumMeshes == 0)
+    throw Error(path + ": expected a mesh, found a scene without meshes");
+  return scene;
+}
+
+Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
+  Eigen::Matrix4d out;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) out(r, c) = m[r][c];
+  }
+  return out;
+}
+
+Eigen::Matrix4d WorldFromNode(const aiNode* node) {
+  Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
+  for (const aiNode* n = node; n != nullptr; n = n->mParent) world = ToEigen(n->mTransformation) * world;
+  return world;
+}
+
+RigidTransformd RigidPart(const Eigen::Matrix4d& world, double mm_per_unit,
+                          double* scale_error) {
+  const Eigen::Matrix3d a = world.block<3, 3>(0, 0);
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d u = svd.matrixU();
+  const Eigen::Matrix3d v = svd.matrixV();
+  // A mirroring matrix has no rotation; flip the weakest axis (reported through scale_error).
+  if ((u * v.transpose()).determinant() < 0) u.col(2) = -u.col(2);
+  if (scale_error != nullptr) {
+    const Eigen::Vector3d s = svd.singularValues();
+    *scale_error = (s.array() - 1.0).abs().maxCoeff();
+    if (a.determinant() < 0) *scale_error = std::max(*scale_error, 2.0);
+  }
+  return RigidTransformd(u * v.transpose(), world.block<3, 1>(0, 3) * mm_per_unit);
+}
+
+std::string FindDiffuseTexture(const aiScene* scene, const std::string& path) {
+  for (unsigned m = 0; m < scene->mNumMaterials; ++m) {
+    aiString name;
+    if (scene->mMaterials[m]->GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS) continue;
+    std::string file = name.C_Str();
+    if (file.empty() || file[0] == '*') continue;
+    std::replace(file.begin(), file.end(), '\\', '/');
+    const std::filesystem::path base = std::filesystem::path(path).parent_path();
+    return std::filesystem::absolute(base / file).lexically_normal().string();
+  }
+  return "";
+}
+
+}  // namespace deepcap

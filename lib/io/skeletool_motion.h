@@ -1,0 +1,17 @@
+// Skeletool motion files (`Skeletool Motion File V1.0`): per line `frameIdx dof_0 ... dof_{D-1}`.
+#pragma once
+
+#include <string>
+
+#include "model/motion.h"
+
+namespace deepcap {
+
+// `expected_dofs` < 0 takes the count from the first frame and requires it on every line.
+Motion ReadSkeletoolMotion(const std::string& path, int expected_dofs = -1);
+Motion ParseSkeletoolMotion(const std::string& name, std::string contents, int expected_dofs = -1);
+
+// Full double precision, so a round trip is exact.
+void WriteSkeletoolMotion(const std::string& path, const Motion& motion);
+
+}  // namespace deepcap

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Sets everything up, then runs the main job on the default data and prints its results.
+# Default data: Debian's assimp-testmodels (BCN_Epileptic.X, a rigged, skinned human with its own
+# animation); when ../shared is present the DDC character and its captured motion too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+bin=build/bin/deepcap
+out=out/demo
+mkdir -p "$out"
+bcn=/usr/share/assimp/models/X/BCN_Epileptic.X
+
+echo "== deepcap info (BCN_Epileptic) =="
+"$bin" info --character="$bcn"
+echo "== deepcap pose (BCN_Epileptic, its own animation) =="
+"$bin" pose --character="$bcn" --motion="$bcn" --frames=0:40:10 \
+  --landmarks_out="$out/bcn_landmarks.json" --joints_out="$out/bcn_joints.json"
+echo "== deepcap pose (CMU 01_01.bvh, its own skeleton) =="
+"$bin" pose --motion=/usr/share/assimp/models/BVH/01_01.bvh --frames=0:2752:500 \
+  --joints_out="$out/cmu_joints.json"
+
+ddc=../shared/data/ddc
+if [ -f "$ddc/ddc.character" ]; then
+  echo "== deepcap info (DDC) =="
+  "$bin" info --character="$ddc/ddc.character"
+  echo "== deepcap pose (DDC, poseAngles.motion) =="
+  "$bin" pose --character="$ddc/ddc.character" --motion="$ddc/skeletoolToGTPose/poseAngles.motion" \
+    --frames=0:1000:100 --landmarks_out="$out/ddc_landmarks.json" --markers_out="$out/ddc_markers.json"
+fi
+echo "demo: outputs in $out/"

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs every Debian package deepcap needs (idempotent) and builds Release into build/.
+# Usage: scripts/setup.sh   (as root, or with sudo available)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake
+  libceres-dev libeigen3-dev libopencv-dev libsuitesparse-dev libassimp-dev
+  libgflags-dev libgoogle-glog-dev libtorch-dev libgtest-dev libgmock-dev libbenchmark-dev
+  nlohmann-json3-dev libopenblas0-openmp assimp-testmodels
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
+echo "setup: building with $jobs jobs (log: build.log)"
+cmake --build build -j"$jobs" >> build.log 2>&1 || { tail -50 build.log; exit 1; }
+echo "setup: done, executables in build/bin/"

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# One test program per library layer, labelled with the layer's name (ctest -L io).
+function(deepcap_layer_tests layer lib)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${layer}_tests ${srcs})
+  target_link_libraries(${layer}_tests PRIVATE deepcap_${lib} GTest::gtest_main ${ARGN})
+  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${layer}_tests PRIVATE
+    DEEPCAP_SHARED_DIR="${DEEPCAP_SHARED_DIR}"
+    DEEPCAP_ASSIMP_MODELS="${DEEPCAP_ASSIMP_MODELS}"
+    DEEPCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${layer}_tests PROPERTIES LABELS ${layer} DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+
+deepcap_layer_tests(core core Ceres::ceres)
+deepcap_layer_tests(model io opencv_calib3d Ceres::ceres)
+deepcap_layer_tests(io io opencv_calib3d)
+deepcap_layer_tests(layers layers Ceres::ceres)
+
+add_subdirectory(benchmarks)

@@ -1,0 +1,153 @@
+#include "io/openpose.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "core/error.h"
+#include "core/text_file.h"
+#include "test_data.h"
+
+namespace deepcap {
+namespace {
+
+using ::testing::HasSubstr;
+
+PersonKeypoints RandomPerson(int id, std::mt19937* rng) {
+  std::uniform_real_distribution<double> pixel(0, 1920), confidence(0, 1);
+  PersonKeypoints person;
+  person.person_id = id;
+  for (int k = 0; k < kBody25Count; ++k)
+    person.keypoints.emplace_back(pixel(*rng), pixel(*rng), confidence(*rng));
+  person.keypoints[3] = Eigen::Vector3d::Zero();  // undetected
+  return person;
+}
+
+std::string Flat(int count, const std::string& value = "1.5") {
+  std::string s = "[";
+  for (int i = 0; i < count; ++i) s += (i ? "," : "") + value;
+  return s + "]";
+}
+
+std::string ErrorOf(const std::string& contents) {
+  try {
+    ParseOpenPoseJson("frame_000.json", contents);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(OpenPoseTest, RoundTripIsExact) {
+  std::mt19937 rng(7);
+  const std::vector<PersonKeypoints> people = {RandomPerson(-1, &rng), RandomPerson(3, &rng)};
+  const std::string path = testing::TempDir("openpose_rt") + "/frame_keypoints.json";
+  WriteOpenPoseJson(path, people);
+  const std::vector<PersonKeypoints> read = ReadOpenPoseJson(path);
+  ASSERT_EQ(read.size(), people.size());
+  for (size_t i = 0; i < people.size(); ++i) {
+    EXPECT_EQ(read[i].person_id, people[i].person_id);
+    ASSERT_EQ(read[i].keypoints.size(), 25u);
+    for (int k = 0; k < kBody25Count; ++k) EXPECT_EQ(read[i].keypoints[k], people[i].keypoints[k]);
+  }
+  const std::string text = ReadFileToString(path);
+  EXPECT_THAT(text, HasSubstr("\"version\":1.3"));
+  EXPECT_THAT(text, HasSubstr("\"person_id\":[3]"));
+}
+
+TEST(OpenPoseTest, RoundTripLeavesOnlyTheOutput) {
+  std::mt19937 rng(8);
+  const std::string dir = testing::TempDir("openpose_files");
+  WriteOpenPoseJson(dir + "/a.json", {RandomPerson(0, &rng)});
+  WriteOpenPoseJson(dir + "/empty.json", {});
+  EXPECT_TRUE(ReadOpenPoseJson(dir + "/empty.json").empty());
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 2);
+}
+
+TEST(OpenPoseTest, ParsesOpenPoseOutput) {
+  const std::string json = R"({"version":1.3,"people":[{"person_id":[-1],"pose_keypoints_2d":)" +
+                           Flat(75) +
+                           R"(,"face_keypoints_2d":[]},{"person_id":4,"pose_keypoints_2d":)" +
+                           Flat(75, "0") + R"(},{"pose_keypoints_2d":)" + Flat(75, "2") + "}]}";
+  const std::vector<PersonKeypoints> people = ParseOpenPoseJson("x.json", json);
+  ASSERT_EQ(people.size(), 3u);
+  EXPECT_EQ(people[0].person_id, -1);
+  EXPECT_EQ(people[1].person_id, 4);
+  EXPECT_EQ(people[2].person_id, -1);
+  EXPECT_EQ(people[0].keypoints[24], Eigen::Vector3d(1.5, 1.5, 1.5));
+  EXPECT_EQ(people[1].keypoints[0], Eigen::Vector3d::Zero());
+}
+
+TEST(OpenPoseTest, SelectsPersonByIdAndByBox) {
+  std::vector<PersonKeypoints> people(3);
+  for (int i = 0; i < 3; ++i) {
+    people[i].person_id = 10 + i;
+    people[i].keypoints.assign(kBody25Count, Eigen::Vector3d::Zero());
+  }
+  // Person 0: a 100 x 100 box; person 1: 200 x 300; person 2: a huge box but only from
+  // zero-confidence keypoints, plus a single confident one.
+  people[0].keypoints[0] = {0, 0, 0.9};
+  people[0].keypoints[1] = {100, 100, 0.9};
+  people[1].keypoints[0] = {500, 500, 0.5};
+  people[1].keypoints[4] = {700, 800, 0.2};
+  people[2].keypoints[0] = {0, 0, 0};
+  people[2].keypoints[1] = {1900, 1000, 0};
+  people[2].keypoints[2] = {50, 50, 0.7};
+  EXPECT_EQ(SelectPerson(people), 1);
+  EXPECT_EQ(SelectPerson(people, 12), 2);
+  EXPECT_EQ(SelectPerson(people, 10), 0);
+  EXPECT_EQ(SelectPerson(people, 99), -1);  // no fallback for an explicit id
+  people[1].keypoints[4][2] = 0;            // now person 1 has a single point: area 0
+  EXPECT_EQ(SelectPerson(people), 0);
+  EXPECT_EQ(SelectPerson({}), -1);
+  std::vector<PersonKeypoints> nobody(1);
+  nobody[0].keypoints.assign(kBody25Count, Eigen::Vector3d::Zero());
+  EXPECT_EQ(SelectPerson(nobody), -1);
+}
+
+TEST(OpenPoseTest, BadInputs) {
+  EXPECT_THAT(ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + Flat(74) + "}]}"),
+              HasSubstr("frame_000.json: expected people[0].pose_keypoints_2d with 75 numbers, "
+                        "found '74 values'"));
+  EXPECT_THAT(ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + Flat(75) +
+                      R"(},{"pose_keypoints_2d":[1,"a")" + Flat(73).replace(0, 1, ",") + "}]}"),
+              HasSubstr("frame_000.json: expected people[1].pose_keypoints_2d[1] as a number, "
+                        "found '\"a\"'"));
+  EXPECT_THAT(ErrorOf(R"({"people":[{"person_id":"x","pose_keypoints_2d":)" + Flat(75) + "}]}"),
+              HasSubstr("frame_000.json: expected people[0].person_id as an integer"));
+  EXPECT_THAT(ErrorOf(R"({"people":[{"face_keypoints_2d":[]}]})"),
+              HasSubstr("frame_000.json: expected people[0].pose_keypoints_2d"));
+  EXPECT_THAT(ErrorOf(R"({"version":1.3})"),
+              HasSubstr("frame_000.json: expected an object with a \"people\" array"));
+  // Invalid JSON: the file and the line of nlohmann's position.
+  EXPECT_THAT(ErrorOf("{\"version\":1.3,\n\"people\":[\n{\"pose_keypoints_2d\":[1,2,}]}"),
+              HasSubstr("frame_000.json:3: expected valid JSON"));
+  EXPECT_THAT(ErrorOf(""), HasSubstr("frame_000.json:1: expected valid JSON"));
+  try {
+    ReadOpenPoseJson("/nonexistent/k.json");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/k.json"));
+  }
+  // A person without 25 keypoints is refused before anything is written.
+  const std::string path = testing::TempDir("openpose_bad") + "/out.json";
+  std::vector<PersonKeypoints> bad(1);
+  bad[0].keypoints.resize(3);
+  try {
+    WriteOpenPoseJson(path, bad);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ": cannot write people[0]: expected 25 keypoints"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+}  // namespace
+}  // namespace deepcap
