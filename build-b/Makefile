@@ -167,6 +167,19 @@ deepcap_io/fast:
 .PHONY : deepcap_io/fast
 
 #=============================================================================
+# Target rules for targets named deepcap_layers
+
+# Build rule for target.
+deepcap_layers: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 deepcap_layers
+.PHONY : deepcap_layers
+
+# fast build rule for target.
+deepcap_layers/fast:
+	$(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_layers.dir/build.make lib/CMakeFiles/deepcap_layers.dir/build
+.PHONY : deepcap_layers/fast
+
+#=============================================================================
 # Target rules for targets named deepcap
 
 # Build rule for target.
@@ -219,6 +232,19 @@ io_tests/fast:
 .PHONY : io_tests/fast
 
 #=============================================================================
+# Target rules for targets named layers_tests
+
+# Build rule for target.
+layers_tests: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 layers_tests
+.PHONY : layers_tests
+
+# fast build rule for target.
+layers_tests/fast:
+	$(MAKE) $(MAKESILENT) -f tests/CMakeFiles/layers_tests.dir/build.make tests/CMakeFiles/layers_tests.dir/build
+.PHONY : layers_tests/fast
+
+#=============================================================================
 # Target rules for targets named kinematics_benchmark
 
 # Build rule for target.
@@ -244,9 +270,11 @@ help:
 	@echo "... deepcap"
 	@echo "... deepcap_core"
 	@echo "... deepcap_io"
+	@echo "... deepcap_layers"
 	@echo "... deepcap_model"
 	@echo "... io_tests"
 	@echo "... kinematics_benchmark"
+	@echo "... layers_tests"
 	@echo "... model_tests"
 .PHONY : help
 

@@ -169,6 +169,20 @@ deepcap_io/fast:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_io.dir/build.make lib/CMakeFiles/deepcap_io.dir/build
 .PHONY : deepcap_io/fast
 
+# Convenience name for target.
+lib/CMakeFiles/deepcap_layers.dir/rule:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 lib/CMakeFiles/deepcap_layers.dir/rule
+.PHONY : lib/CMakeFiles/deepcap_layers.dir/rule
+
+# Convenience name for target.
+deepcap_layers: lib/CMakeFiles/deepcap_layers.dir/rule
+.PHONY : deepcap_layers
+
+# fast build rule for target.
+deepcap_layers/fast:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_layers.dir/build.make lib/CMakeFiles/deepcap_layers.dir/build
+.PHONY : deepcap_layers/fast
+
 core/atomic_file.o: core/atomic_file.cc.o
 .PHONY : core/atomic_file.o
 
@@ -408,6 +422,30 @@ io/character_io.s: io/character_io.cc.s
 io/character_io.cc.s:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_io.dir/build.make lib/CMakeFiles/deepcap_io.dir/io/character_io.cc.s
 .PHONY : io/character_io.cc.s
+
+io/deformation_io.o: io/deformation_io.cc.o
+.PHONY : io/deformation_io.o
+
+# target to build an object file
+io/deformation_io.cc.o:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_io.dir/build.make lib/CMakeFiles/deepcap_io.dir/io/deformation_io.cc.o
+.PHONY : io/deformation_io.cc.o
+
+io/deformation_io.i: io/deformation_io.cc.i
+.PHONY : io/deformation_io.i
+
+# target to preprocess a source file
+io/deformation_io.cc.i:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_io.dir/build.make lib/CMakeFiles/deepcap_io.dir/io/deformation_io.cc.i
+.PHONY : io/deformation_io.cc.i
+
+io/deformation_io.s: io/deformation_io.cc.s
+.PHONY : io/deformation_io.s
+
+# target to generate assembly for a file
+io/deformation_io.cc.s:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_io.dir/build.make lib/CMakeFiles/deepcap_io.dir/io/deformation_io.cc.s
+.PHONY : io/deformation_io.cc.s
 
 io/json_util.o: io/json_util.cc.o
 .PHONY : io/json_util.o
@@ -745,6 +783,30 @@ io/skeletool_text.cc.s:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_io.dir/build.make lib/CMakeFiles/deepcap_io.dir/io/skeletool_text.cc.s
 .PHONY : io/skeletool_text.cc.s
 
+layers/deformation_layer.o: layers/deformation_layer.cc.o
+.PHONY : layers/deformation_layer.o
+
+# target to build an object file
+layers/deformation_layer.cc.o:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_layers.dir/build.make lib/CMakeFiles/deepcap_layers.dir/layers/deformation_layer.cc.o
+.PHONY : layers/deformation_layer.cc.o
+
+layers/deformation_layer.i: layers/deformation_layer.cc.i
+.PHONY : layers/deformation_layer.i
+
+# target to preprocess a source file
+layers/deformation_layer.cc.i:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_layers.dir/build.make lib/CMakeFiles/deepcap_layers.dir/layers/deformation_layer.cc.i
+.PHONY : layers/deformation_layer.cc.i
+
+layers/deformation_layer.s: layers/deformation_layer.cc.s
+.PHONY : layers/deformation_layer.s
+
+# target to generate assembly for a file
+layers/deformation_layer.cc.s:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_layers.dir/build.make lib/CMakeFiles/deepcap_layers.dir/layers/deformation_layer.cc.s
+.PHONY : layers/deformation_layer.cc.s
+
 model/camera.o: model/camera.cc.o
 .PHONY : model/camera.o
 
@@ -865,6 +927,30 @@ model/mesh.cc.s:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_model.dir/build.make lib/CMakeFiles/deepcap_model.dir/model/mesh.cc.s
 .PHONY : model/mesh.cc.s
 
+model/mesh_topology.o: model/mesh_topology.cc.o
+.PHONY : model/mesh_topology.o
+
+# target to build an object file
+model/mesh_topology.cc.o:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_model.dir/build.make lib/CMakeFiles/deepcap_model.dir/model/mesh_topology.cc.o
+.PHONY : model/mesh_topology.cc.o
+
+model/mesh_topology.i: model/mesh_topology.cc.i
+.PHONY : model/mesh_topology.i
+
+# target to preprocess a source file
+model/mesh_topology.cc.i:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_model.dir/build.make lib/CMakeFiles/deepcap_model.dir/model/mesh_topology.cc.i
+.PHONY : model/mesh_topology.cc.i
+
+model/mesh_topology.s: model/mesh_topology.cc.s
+.PHONY : model/mesh_topology.s
+
+# target to generate assembly for a file
+model/mesh_topology.cc.s:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f lib/CMakeFiles/deepcap_model.dir/build.make lib/CMakeFiles/deepcap_model.dir/model/mesh_topology.cc.s
+.PHONY : model/mesh_topology.cc.s
+
 model/rigidity.o: model/rigidity.cc.o
 .PHONY : model/rigidity.o
 
@@ -948,6 +1034,7 @@ help:
 	@echo "... test"
 	@echo "... deepcap_core"
 	@echo "... deepcap_io"
+	@echo "... deepcap_layers"
 	@echo "... deepcap_model"
 	@echo "... core/atomic_file.o"
 	@echo "... core/atomic_file.i"
@@ -979,6 +1066,9 @@ help:
 	@echo "... io/character_io.o"
 	@echo "... io/character_io.i"
 	@echo "... io/character_io.s"
+	@echo "... io/deformation_io.o"
+	@echo "... io/deformation_io.i"
+	@echo "... io/deformation_io.s"
 	@echo "... io/json_util.o"
 	@echo "... io/json_util.i"
 	@echo "... io/json_util.s"
@@ -1021,6 +1111,9 @@ help:
 	@echo "... io/skeletool_text.o"
 	@echo "... io/skeletool_text.i"
 	@echo "... io/skeletool_text.s"
+	@echo "... layers/deformation_layer.o"
+	@echo "... layers/deformation_layer.i"
+	@echo "... layers/deformation_layer.s"
 	@echo "... model/camera.o"
 	@echo "... model/camera.i"
 	@echo "... model/camera.s"
@@ -1036,6 +1129,9 @@ help:
 	@echo "... model/mesh.o"
 	@echo "... model/mesh.i"
 	@echo "... model/mesh.s"
+	@echo "... model/mesh_topology.o"
+	@echo "... model/mesh_topology.i"
+	@echo "... model/mesh_topology.s"
 	@echo "... model/rigidity.o"
 	@echo "... model/rigidity.i"
 	@echo "... model/rigidity.s"

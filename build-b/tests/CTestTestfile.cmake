@@ -7,4 +7,5 @@
 include("/work/main/build-b/tests/core_tests[1]_include.cmake")
 include("/work/main/build-b/tests/model_tests[1]_include.cmake")
 include("/work/main/build-b/tests/io_tests[1]_include.cmake")
+include("/work/main/build-b/tests/layers_tests[1]_include.cmake")
 subdirs("benchmarks")

@@ -169,6 +169,20 @@ io_tests/fast:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/io_tests.dir/build.make tests/CMakeFiles/io_tests.dir/build
 .PHONY : io_tests/fast
 
+# Convenience name for target.
+tests/CMakeFiles/layers_tests.dir/rule:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 tests/CMakeFiles/layers_tests.dir/rule
+.PHONY : tests/CMakeFiles/layers_tests.dir/rule
+
+# Convenience name for target.
+layers_tests: tests/CMakeFiles/layers_tests.dir/rule
+.PHONY : layers_tests
+
+# fast build rule for target.
+layers_tests/fast:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/layers_tests.dir/build.make tests/CMakeFiles/layers_tests.dir/build
+.PHONY : layers_tests/fast
+
 core/dual_quaternion_test.o: core/dual_quaternion_test.cc.o
 .PHONY : core/dual_quaternion_test.o
 
@@ -360,6 +374,30 @@ io/character_io_test.s: io/character_io_test.cc.s
 io/character_io_test.cc.s:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/io_tests.dir/build.make tests/CMakeFiles/io_tests.dir/io/character_io_test.cc.s
 .PHONY : io/character_io_test.cc.s
+
+io/deformation_io_test.o: io/deformation_io_test.cc.o
+.PHONY : io/deformation_io_test.o
+
+# target to build an object file
+io/deformation_io_test.cc.o:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/io_tests.dir/build.make tests/CMakeFiles/io_tests.dir/io/deformation_io_test.cc.o
+.PHONY : io/deformation_io_test.cc.o
+
+io/deformation_io_test.i: io/deformation_io_test.cc.i
+.PHONY : io/deformation_io_test.i
+
+# target to preprocess a source file
+io/deformation_io_test.cc.i:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/io_tests.dir/build.make tests/CMakeFiles/io_tests.dir/io/deformation_io_test.cc.i
+.PHONY : io/deformation_io_test.cc.i
+
+io/deformation_io_test.s: io/deformation_io_test.cc.s
+.PHONY : io/deformation_io_test.s
+
+# target to generate assembly for a file
+io/deformation_io_test.cc.s:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/io_tests.dir/build.make tests/CMakeFiles/io_tests.dir/io/deformation_io_test.cc.s
+.PHONY : io/deformation_io_test.cc.s
 
 io/landmarks_io_test.o: io/landmarks_io_test.cc.o
 .PHONY : io/landmarks_io_test.o
@@ -625,6 +663,30 @@ io/skeletool_text_test.cc.s:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/io_tests.dir/build.make tests/CMakeFiles/io_tests.dir/io/skeletool_text_test.cc.s
 .PHONY : io/skeletool_text_test.cc.s
 
+layers/skinning_test.o: layers/skinning_test.cc.o
+.PHONY : layers/skinning_test.o
+
+# target to build an object file
+layers/skinning_test.cc.o:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/layers_tests.dir/build.make tests/CMakeFiles/layers_tests.dir/layers/skinning_test.cc.o
+.PHONY : layers/skinning_test.cc.o
+
+layers/skinning_test.i: layers/skinning_test.cc.i
+.PHONY : layers/skinning_test.i
+
+# target to preprocess a source file
+layers/skinning_test.cc.i:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/layers_tests.dir/build.make tests/CMakeFiles/layers_tests.dir/layers/skinning_test.cc.i
+.PHONY : layers/skinning_test.cc.i
+
+layers/skinning_test.s: layers/skinning_test.cc.s
+.PHONY : layers/skinning_test.s
+
+# target to generate assembly for a file
+layers/skinning_test.cc.s:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/layers_tests.dir/build.make tests/CMakeFiles/layers_tests.dir/layers/skinning_test.cc.s
+.PHONY : layers/skinning_test.cc.s
+
 model/camera_test.o: model/camera_test.cc.o
 .PHONY : model/camera_test.o
 
@@ -673,6 +735,30 @@ model/kinematics_test.cc.s:
 	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/model_tests.dir/build.make tests/CMakeFiles/model_tests.dir/model/kinematics_test.cc.s
 .PHONY : model/kinematics_test.cc.s
 
+model/linear_blend_skinning_test.o: model/linear_blend_skinning_test.cc.o
+.PHONY : model/linear_blend_skinning_test.o
+
+# target to build an object file
+model/linear_blend_skinning_test.cc.o:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/model_tests.dir/build.make tests/CMakeFiles/model_tests.dir/model/linear_blend_skinning_test.cc.o
+.PHONY : model/linear_blend_skinning_test.cc.o
+
+model/linear_blend_skinning_test.i: model/linear_blend_skinning_test.cc.i
+.PHONY : model/linear_blend_skinning_test.i
+
+# target to preprocess a source file
+model/linear_blend_skinning_test.cc.i:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/model_tests.dir/build.make tests/CMakeFiles/model_tests.dir/model/linear_blend_skinning_test.cc.i
+.PHONY : model/linear_blend_skinning_test.cc.i
+
+model/linear_blend_skinning_test.s: model/linear_blend_skinning_test.cc.s
+.PHONY : model/linear_blend_skinning_test.s
+
+# target to generate assembly for a file
+model/linear_blend_skinning_test.cc.s:
+	cd /work/main/build-b && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/model_tests.dir/build.make tests/CMakeFiles/model_tests.dir/model/linear_blend_skinning_test.cc.s
+.PHONY : model/linear_blend_skinning_test.cc.s
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -684,6 +770,7 @@ help:
 	@echo "... test"
 	@echo "... core_tests"
 	@echo "... io_tests"
+	@echo "... layers_tests"
 	@echo "... model_tests"
 	@echo "... core/dual_quaternion_test.o"
 	@echo "... core/dual_quaternion_test.i"
@@ -709,6 +796,9 @@ help:
 	@echo "... io/character_io_test.o"
 	@echo "... io/character_io_test.i"
 	@echo "... io/character_io_test.s"
+	@echo "... io/deformation_io_test.o"
+	@echo "... io/deformation_io_test.i"
+	@echo "... io/deformation_io_test.s"
 	@echo "... io/landmarks_io_test.o"
 	@echo "... io/landmarks_io_test.i"
 	@echo "... io/landmarks_io_test.s"
@@ -742,12 +832,18 @@ help:
 	@echo "... io/skeletool_text_test.o"
 	@echo "... io/skeletool_text_test.i"
 	@echo "... io/skeletool_text_test.s"
+	@echo "... layers/skinning_test.o"
+	@echo "... layers/skinning_test.i"
+	@echo "... layers/skinning_test.s"
 	@echo "... model/camera_test.o"
 	@echo "... model/camera_test.i"
 	@echo "... model/camera_test.s"
 	@echo "... model/kinematics_test.o"
 	@echo "... model/kinematics_test.i"
 	@echo "... model/kinematics_test.s"
+	@echo "... model/linear_blend_skinning_test.o"
+	@echo "... model/linear_blend_skinning_test.i"
+	@echo "... model/linear_blend_skinning_test.s"
 .PHONY : help
 
 

@@ -45,7 +45,8 @@ int KeyBefore(const Key* keys, unsigned count, double time) {
 Eigen::Vector3d InterpolateVector(const aiVectorKey* keys, unsigned count, double time) {
   const int k = KeyBefore(keys, count, time);
   const aiVector3D& a = keys[k].mValue;
-  if (k + 1 >= static_cast<int>(count) || time <= keys[k].mTime) return Eigen::Vector3d(a.x, a.y, a.z);
+  if (k + 1 >= static_cast<int>(count) || time <= keys[k].mTime)
+    return Eigen::Vector3d(a.x, a.y, a.z);
   const aiVector3D& b = keys[k + 1].mValue;
   const double span = keys[k + 1].mTime - keys[k].mTime;
   const double f = span > 0 ? (time - keys[k].mTime) / span : 0.0;
@@ -137,7 +138,8 @@ Motion ReadAssimpAnimation(const std::string& path, const Character& character, 
     const std::string& name = skeleton.joints[j].name;
     if (name.size() < 4 || name.compare(name.size() - 3, 3, "_rz") != 0) continue;
     const std::string base = name.substr(0, name.size() - 3);
-    if (skeleton.joints[j + 1].name != base + "_ry" || skeleton.joints[j + 2].name != base) continue;
+    if (skeleton.joints[j + 1].name != base + "_ry" || skeleton.joints[j + 2].name != base)
+      continue;
     ChainBone bone;
     bone.name = base;
     bone.first_joint = j;
@@ -162,22 +164,25 @@ Motion ReadAssimpAnimation(const std::string& path, const Character& character, 
   for (size_t b = 0; b < bones.size(); ++b) {
     rest_in_units[b] = RigidPart(WorldFromNode(bones[b].node), 1.0);
     const int p = bones[b].parent;
-    const Eigen::Vector3d local = p < 0 ? rest_in_units[b].translation
-                                        : (rest_in_units[p].Inverse() * rest_in_units[b]).translation;
+    const Eigen::Vector3d local = p < 0
+                                      ? rest_in_units[b].translation
+                                      : (rest_in_units[p].Inverse() * rest_in_units[b]).translation;
     offsets_units += local.norm();
     offsets_mm += skeleton.joints[bones[b].first_joint].offset.norm();
   }
   const double mm = offsets_units > 0 ? offsets_mm / offsets_units : 1000.0;
 
   // Ticks and frames.
-  const double ticks_per_second = animation->mTicksPerSecond > 0 ? animation->mTicksPerSecond : 25.0;
+  const double ticks_per_second =
+      animation->mTicksPerSecond > 0 ? animation->mTicksPerSecond : 25.0;
   std::unordered_map<std::string, const aiNodeAnim*> channels;
   double keys_per_tick = 0.0;
   for (unsigned c = 0; c < animation->mNumChannels; ++c) {
     const aiNodeAnim* channel = animation->mChannels[c];
     channels[channel->mNodeName.C_Str()] = channel;
     auto rate = [&](unsigned count, double first, double last) {
-      if (count >= 2 && last > first) keys_per_tick = std::max(keys_per_tick, (count - 1) / (last - first));
+      if (count >= 2 && last > first)
+        keys_per_tick = std::max(keys_per_tick, (count - 1) / (last - first));
     };
     if (channel->mNumPositionKeys > 0)
       rate(channel->mNumPositionKeys, channel->mPositionKeys[0].mTime,
@@ -233,7 +238,8 @@ Motion ReadAssimpAnimation(const std::string& path, const Character& character, 
       } else {
         const RigidTransformd& parent = world[bone.parent];
         parent_rotation = parent.rotation;
-        const Eigen::Vector3d local = parent.rotation.transpose() * (world[b].translation - parent.translation);
+        const Eigen::Vector3d local =
+            parent.rotation.transpose() * (world[b].translation - parent.translation);
         const double deviation = (local - joint.offset).norm();
         if (deviation > local_report.max_translation_deviation_mm) {
           local_report.max_translation_deviation_mm = deviation;
@@ -242,7 +248,8 @@ Motion ReadAssimpAnimation(const std::string& path, const Character& character, 
       }
       const Eigen::Matrix3d motion_rotation =
           joint.orientation.transpose() * parent_rotation.transpose() * world[b].rotation;
-      const Eigen::Vector3d euler = NearestEuler(RotationMatrixToEulerZYX(motion_rotation), previous[b]);
+      const Eigen::Vector3d euler =
+          NearestEuler(RotationMatrixToEulerZYX(motion_rotation), previous[b]);
       previous[b] = euler;
       dofs[bone.dof_rz] = euler[2];
       dofs[bone.dof_ry] = euler[1];

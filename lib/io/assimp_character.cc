@@ -218,7 +218,8 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
   std::vector<Eigen::Vector2d> raw_texcoords;
   std::vector<Eigen::Vector3i> raw_faces;
   bool any_texcoords = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) any_texcoords |= scene->mMeshes[m]->HasTextureCoords(0);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    any_texcoords |= scene->mMeshes[m]->HasTextureCoords(0);
   AssimpCharacterReport local_report;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
@@ -237,7 +238,8 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
           throw Error(path + ": bone '" + nodes[n].name + "' weights vertex " +
                       std::to_string(weight.mVertexId) + " of " +
                       std::to_string(part->mNumVertices));
-        if (weight.mWeight > 0) influences[weight.mVertexId].push_back({static_cast<int>(b), weight.mWeight});
+        if (weight.mWeight > 0)
+          influences[weight.mVertexId].push_back({static_cast<int>(b), weight.mWeight});
       }
     }
     // Vertices no bone moves follow the part's node, or its nearest skeleton ancestor.
@@ -252,7 +254,8 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
     const Eigen::Matrix4d world_from_part =
         holder != nullptr ? WorldFromNode(holder) : Eigen::Matrix4d::Identity();
     for (unsigned v = 0; v < part->mNumVertices; ++v) {
-      const Eigen::Vector4d bind(part->mVertices[v].x, part->mVertices[v].y, part->mVertices[v].z, 1.0);
+      const Eigen::Vector4d bind(part->mVertices[v].x, part->mVertices[v].y, part->mVertices[v].z,
+                                 1.0);
       std::vector<std::pair<int, double>> skin;
       Eigen::Vector4d rest = Eigen::Vector4d::Zero();
       double total = 0.0;
@@ -275,7 +278,8 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
         // file's rest pose is not its bind pose they disagree and the template is a blend.
         for (const auto& [b, w] : influences[v]) {
           const double spread = ((skinning[b] * bind).head<3>() - rest.head<3>()).norm();
-          local_report.max_bind_mismatch_units = std::max(local_report.max_bind_mismatch_units, spread);
+          local_report.max_bind_mismatch_units =
+              std::max(local_report.max_bind_mismatch_units, spread);
         }
       } else {
         rest = world_from_part * bind;
@@ -304,8 +308,8 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& p : raw_positions) box.extend(p);
   local_report.height_in_units = raw_positions.empty() ? 0.0 : box.sizes().maxCoeff();
-  const double mm = options.mm_per_unit > 0 ? options.mm_per_unit
-                                            : GuessMmPerUnit(local_report.height_in_units);
+  const double mm =
+      options.mm_per_unit > 0 ? options.mm_per_unit : GuessMmPerUnit(local_report.height_in_units);
   local_report.mm_per_unit = mm;
   for (Eigen::Vector3d& p : raw_positions) p *= mm;
 
@@ -317,10 +321,10 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   AddJoint(&skeleton, "root_tx", JointType::kPrismatic, -1, Eigen::Vector3d::UnitX(), zero,
            identity, 1000.0, "root_tx");
-  AddJoint(&skeleton, "root_ty", JointType::kPrismatic, 0, Eigen::Vector3d::UnitY(), zero,
-           identity, 1000.0, "root_ty");
-  AddJoint(&skeleton, "root_tz", JointType::kPrismatic, 1, Eigen::Vector3d::UnitZ(), zero,
-           identity, 1000.0, "root_tz");
+  AddJoint(&skeleton, "root_ty", JointType::kPrismatic, 0, Eigen::Vector3d::UnitY(), zero, identity,
+           1000.0, "root_ty");
+  AddJoint(&skeleton, "root_tz", JointType::kPrismatic, 1, Eigen::Vector3d::UnitZ(), zero, identity,
+           1000.0, "root_tz");
   std::vector<RigidTransformd> rest(nodes.size());
   std::vector<int> last_joint(nodes.size());
   for (size_t n = 0; n < nodes.size(); ++n) {

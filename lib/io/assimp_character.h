@@ -39,7 +39,7 @@ struct AssimpCharacterOptions {
 // What ReadAssimpCharacter found, for logs and tests.
 struct AssimpCharacterReport {
   double mm_per_unit = 0.0;
-  double height_in_units = 0.0;     // largest rest bounding-box extent, file units
+  double height_in_units = 0.0;       // largest rest bounding-box extent, file units
   double max_node_scale_error = 0.0;  // max |singular value - 1| over skeleton node world matrices
   std::vector<std::string> part_names;  // the scene's meshes, in the order they were merged
   std::vector<int> part_begin;          // first raw vertex of each part, plus the total

@@ -1,8 +1,8 @@
 #include "io/assimp_scene.h"
 
-#include <algorithm>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.h"
@@ -16,8 +16,8 @@ const aiScene* ImportScene(Assimp::Importer* importer, const std::string& path, 
     throw Error(path + ": cannot open file for reading");
   const aiScene* scene = importer->ReadFile(path, flags);
   if (scene == nullptr || scene->mRootNode == nullptr)
-    throw Error(path + ": expected a scene assimp can read, found an error: " +
-                importer->GetErrorString());
+    throw Error(
+        path + ": expected a scene assimp can read, found an error: " + importer->GetErrorString());
   if (require_meshes && scene->mNumMeshes == 0)
     throw Error(path + ": expected a mesh, found a scene without meshes");
   return scene;
@@ -33,12 +33,12 @@ Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
 
 Eigen::Matrix4d WorldFromNode(const aiNode* node) {
   Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
-  for (const aiNode* n = node; n != nullptr; n = n->mParent) world = ToEigen(n->mTransformation) * world;
+  for (const aiNode* n = node; n != nullptr; n = n->mParent)
+    world = ToEigen(n->mTransformation) * world;
   return world;
 }
 
-RigidTransformd RigidPart(const Eigen::Matrix4d& world, double mm_per_unit,
-                          double* scale_error) {
+RigidTransformd RigidPart(const Eigen::Matrix4d& world, double mm_per_unit, double* scale_error) {
   const Eigen::Matrix3d a = world.block<3, 3>(0, 0);
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d u = svd.matrixU();

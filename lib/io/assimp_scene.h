@@ -2,8 +2,8 @@
 // assimp's float matrices to Eigen doubles.
 #pragma once
 
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <Eigen/Core>
 #include <string>

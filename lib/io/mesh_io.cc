@@ -27,8 +27,8 @@ void ScaleVertices(double scale, Mesh* mesh) {
   for (Eigen::Vector3d& v : mesh->vertices) v *= scale;
 }
 
-void AppendNodeMeshes(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& world_from_parent,
-                      bool with_texcoords, Mesh* mesh) {
+void AppendNodeMeshes(const aiScene* scene, const aiNode* node,
+                      const Eigen::Matrix4d& world_from_parent, bool with_texcoords, Mesh* mesh) {
   const Eigen::Matrix4d world_from_node = world_from_parent * ToEigen(node->mTransformation);
   for (unsigned i = 0; i < node->mNumMeshes; ++i) {
     const aiMesh* part = scene->mMeshes[node->mMeshes[i]];
@@ -65,7 +65,8 @@ Mesh ReadMeshWithAssimp(const std::string& path, const MeshReadOptions& options)
   const aiScene* scene =
       ImportScene(&importer, path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   bool with_texcoords = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) with_texcoords |= scene->mMeshes[m]->HasTextureCoords(0);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    with_texcoords |= scene->mMeshes[m]->HasTextureCoords(0);
   Mesh mesh;
   AppendNodeMeshes(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), with_texcoords, &mesh);
   if (mesh.faces.empty()) throw Error(path + ": expected a triangle mesh, found no triangles");

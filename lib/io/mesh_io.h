@@ -13,13 +13,29 @@ struct MeshReadOptions {
   double scale = 1.0;  // multiply positions (e.g. 1000 for files in metres)
 };
 
+// By extension, case-insensitive: .obj and .ply natively, anything else through assimp.
 Mesh ReadMesh(const std::string& path, const MeshReadOptions& options = {});
+
+// OBJ: v (extra values such as colours ignored), vt, f with v, v/vt, v/vt/vn or v//vn corners,
+// negative (relative) indices; polygons are fan-triangulated; vn, o, g, s, l, p are ignored. The
+// texture is map_Kd of the first usemtl material in the mtllib file(s) next to the OBJ, as an
+// absolute path (a missing .mtl just means no texture). In a file that mixes faces with and
+// without vt, the faces without get one extra (0, 0) texcoord. Errors name file and line.
 Mesh ReadObj(const std::string& path);
+// PLY: ascii, binary_little_endian or binary_big_endian; vertex x y z (+ s t, u v or texture_u
+// texture_v as per-vertex texcoords), face list vertex_indices (any integer types, polygons
+// fan-triangulated) and optionally MeshLab's per-corner 'texcoord' list; other properties and
+// elements are skipped. "comment TextureFile" names the texture. Errors name file and line (ascii
+// header and body) or byte offset (binary body).
 Mesh ReadPly(const std::string& path);
+// All meshes of the scene placed by their nodes' world transforms (no skinning), triangulated,
+// with texcoords of channel 0 and the first material's diffuse texture.
 Mesh ReadMeshWithAssimp(const std::string& path, const MeshReadOptions& options = {});
 
-// Writes by extension (.obj or .ply), atomically. OBJ keeps texcoords and writes an .mtl with
-// the texture when the mesh has one.
+// Writes by extension (.obj or .ply), atomically. OBJ keeps texcoords and writes <stem>.mtl with
+// the texture when the mesh has one; numbers are written in their shortest exact form, so a
+// round trip is exact. PLY is binary little-endian with double x y z, plus double s t when every
+// vertex has a single texcoord (otherwise texcoords are left out).
 void WriteMesh(const std::string& path, const Mesh& mesh);
 void WriteObj(const std::string& path, const Mesh& mesh);
 void WritePly(const std::string& path, const Mesh& mesh);

@@ -70,8 +70,7 @@ bool ParseIndex(std::string_view token, int* value) {
 // Resolves a 1-based (or negative, relative) OBJ index against `count` items defined so far.
 int ResolveIndex(const TextFile& file, std::string_view token, int count, const char* what) {
   int index;
-  if (!ParseIndex(token, &index))
-    file.Fail(std::string(what) + " index (an integer)", token);
+  if (!ParseIndex(token, &index)) file.Fail(std::string(what) + " index (an integer)", token);
   const int resolved = index > 0 ? index - 1 : count + index;
   if (index == 0 || resolved < 0 || resolved >= count)
     file.Fail(std::string(what) + " index in 1.." + std::to_string(count) + " or -1..-" +
@@ -120,16 +119,16 @@ Mesh ReadObj(const std::string& path) {
       for (size_t k = 1; k < tokens.size(); ++k) {
         const std::string_view corner = tokens[k];
         const size_t slash = corner.find('/');
-        corner_v.push_back(ResolveIndex(file, corner.substr(0, slash),
-                                        mesh.NumVertices(), "vertex"));
+        corner_v.push_back(
+            ResolveIndex(file, corner.substr(0, slash), mesh.NumVertices(), "vertex"));
         if (slash != std::string_view::npos) {
           const size_t slash2 = corner.find('/', slash + 1);
-          const std::string_view vt = corner.substr(
-              slash + 1, slash2 == std::string_view::npos ? std::string_view::npos
-                                                          : slash2 - slash - 1);
+          const std::string_view vt =
+              corner.substr(slash + 1, slash2 == std::string_view::npos ? std::string_view::npos
+                                                                        : slash2 - slash - 1);
           if (!vt.empty()) {
-            corner_vt.push_back(ResolveIndex(file, vt, static_cast<int>(mesh.texcoords.size()),
-                                             "texcoord"));
+            corner_vt.push_back(
+                ResolveIndex(file, vt, static_cast<int>(mesh.texcoords.size()), "texcoord"));
           }
         }
       }

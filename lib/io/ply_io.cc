@@ -23,14 +23,13 @@ bool ParsePlyType(std::string_view name, PlyType* type) {
   static const struct {
     const char* name;
     PlyType type;
-  } kTypes[] = {{"char", PlyType::kInt8},     {"int8", PlyType::kInt8},
-                {"uchar", PlyType::kUint8},   {"uint8", PlyType::kUint8},
-                {"short", PlyType::kInt16},   {"int16", PlyType::kInt16},
-                {"ushort", PlyType::kUint16}, {"uint16", PlyType::kUint16},
-                {"int", PlyType::kInt32},     {"int32", PlyType::kInt32},
-                {"uint", PlyType::kUint32},   {"uint32", PlyType::kUint32},
-                {"float", PlyType::kFloat32}, {"float32", PlyType::kFloat32},
-                {"double", PlyType::kFloat64}, {"float64", PlyType::kFloat64}};
+  } kTypes[] = {
+      {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
+      {"uint8", PlyType::kUint8},    {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
+      {"ushort", PlyType::kUint16},  {"uint16", PlyType::kUint16},   {"int", PlyType::kInt32},
+      {"int32", PlyType::kInt32},    {"uint", PlyType::kUint32},     {"uint32", PlyType::kUint32},
+      {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
+      {"float64", PlyType::kFloat64}};
   for (const auto& t : kTypes) {
     if (name == t.name) {
       *type = t.type;
@@ -125,14 +124,22 @@ class PlyBody {
     pos_ += size;
     if (format_ == PlyFormat::kBinaryBig) std::reverse(bytes, bytes + size);
     switch (type) {
-      case PlyType::kInt8: return static_cast<int8_t>(bytes[0]);
-      case PlyType::kUint8: return bytes[0];
-      case PlyType::kInt16: return Load<int16_t>(bytes);
-      case PlyType::kUint16: return Load<uint16_t>(bytes);
-      case PlyType::kInt32: return Load<int32_t>(bytes);
-      case PlyType::kUint32: return Load<uint32_t>(bytes);
-      case PlyType::kFloat32: return Load<float>(bytes);
-      case PlyType::kFloat64: return Load<double>(bytes);
+      case PlyType::kInt8:
+        return static_cast<int8_t>(bytes[0]);
+      case PlyType::kUint8:
+        return bytes[0];
+      case PlyType::kInt16:
+        return Load<int16_t>(bytes);
+      case PlyType::kUint16:
+        return Load<uint16_t>(bytes);
+      case PlyType::kInt32:
+        return Load<int32_t>(bytes);
+      case PlyType::kUint32:
+        return Load<uint32_t>(bytes);
+      case PlyType::kFloat32:
+        return Load<float>(bytes);
+      case PlyType::kFloat64:
+        return Load<double>(bytes);
     }
     return 0.0;
   }
@@ -229,7 +236,8 @@ Mesh ReadPly(const std::string& path) {
       if (tokens.size() >= 3 && tokens[1] == "TextureFile") {
         const size_t at = line.find("TextureFile") + std::string_view("TextureFile").size();
         texture_file = std::string(line.substr(at));
-        while (!texture_file.empty() && (texture_file.front() == ' ' || texture_file.front() == '\t'))
+        while (!texture_file.empty() &&
+               (texture_file.front() == ' ' || texture_file.front() == '\t'))
           texture_file.erase(0, 1);
       }
       continue;
@@ -237,7 +245,7 @@ Mesh ReadPly(const std::string& path) {
     if (key == "format") {
       if (tokens.size() != 3 || tokens[2] != "1.0")
         HeaderFail(path, line_number, "'format <ascii|binary_little_endian|binary_big_endian> 1.0'",
-                       line);
+                   line);
       if (tokens[1] == "ascii") {
         format = PlyFormat::kAscii;
       } else if (tokens[1] == "binary_little_endian") {
@@ -246,7 +254,7 @@ Mesh ReadPly(const std::string& path) {
         format = PlyFormat::kBinaryBig;
       } else {
         HeaderFail(path, line_number, "format ascii, binary_little_endian or binary_big_endian",
-                       tokens[1]);
+                   tokens[1]);
       }
       have_format = true;
     } else if (key == "element") {
@@ -275,11 +283,10 @@ Mesh ReadPly(const std::string& path) {
       }
       if (!ok)
         HeaderFail(path, line_number,
-                       "'property <type> <name>' or 'property list <int type> <type> <name>'", line);
+                   "'property <type> <name>' or 'property list <int type> <type> <name>'", line);
       elements.back().properties.push_back(std::move(property));
     } else {
-      HeaderFail(path, line_number, "a PLY header line (format, element, property, comment)",
-                     line);
+      HeaderFail(path, line_number, "a PLY header line (format, element, property, comment)", line);
     }
   }
   if (!have_format) HeaderFail(path, line_number, "a 'format' line before 'end_header'");
@@ -303,7 +310,7 @@ Mesh ReadPly(const std::string& path) {
       t = FindProperty(element, {"t", "v", "texture_v", "texture_t"});
       if (s < 0 || t < 0 || element.properties[s].is_list || element.properties[t].is_list)
         s = t = -1;
-      mesh.vertices.reserve(element.count);
+      mesh.vertices.reserve(std::min<long long>(element.count, contents.size()));
       have_vertices = true;
     } else if (is_face) {
       if (!have_vertices) ThrowFileError(path, 0, "element vertex before element face");
@@ -312,7 +319,7 @@ Mesh ReadPly(const std::string& path) {
         ThrowFileError(path, 0, "a face property 'list <int type> <int type> vertex_indices'");
       face_uv = FindProperty(element, {"texcoord"});
       if (face_uv >= 0 && !element.properties[face_uv].is_list) face_uv = -1;
-      mesh.faces.reserve(element.count);
+      mesh.faces.reserve(std::min<long long>(element.count, contents.size()));
     }
     const std::string what = "a " + element.name + " element";
     std::vector<double> values(element.properties.size());
@@ -350,7 +357,8 @@ Mesh ReadPly(const std::string& path) {
           mesh.faces.emplace_back(corners[0], corners[k], corners[k + 1]);
           if (wedge_uv) {
             const int base = static_cast<int>(mesh.texcoords.size());
-            for (size_t c : {size_t{0}, k, k + 1}) mesh.texcoords.emplace_back(uvs[2 * c], uvs[2 * c + 1]);
+            for (size_t c : {size_t{0}, k, k + 1})
+              mesh.texcoords.emplace_back(uvs[2 * c], uvs[2 * c + 1]);
             mesh.face_texcoords.emplace_back(base, base + 1, base + 2);
           }
         }

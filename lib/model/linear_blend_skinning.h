@@ -11,7 +11,8 @@
 
 namespace deepcap {
 
-void LinearBlendSkinning(const Skin& skin, const std::vector<RigidTransformd>& world_from_joint_pose,
+void LinearBlendSkinning(const Skin& skin,
+                         const std::vector<RigidTransformd>& world_from_joint_pose,
                          const std::vector<RigidTransformd>& world_from_joint_rest,
                          const std::vector<Eigen::Vector3d>& rest_vertices,
                          std::vector<Eigen::Vector3d>* posed);

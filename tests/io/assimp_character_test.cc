@@ -4,8 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 #include <functional>
 #include <map>
 
@@ -63,7 +63,8 @@ aiMatrix4x4 LocalAt(const aiNode* node, const aiAnimation* animation, double tim
   node->mTransformation.Decompose(scale, rotation, position);
   if (channel->mNumPositionKeys > 0)
     position = Lerp(channel->mPositionKeys, channel->mNumPositionKeys, time);
-  if (channel->mNumScalingKeys > 0) scale = Lerp(channel->mScalingKeys, channel->mNumScalingKeys, time);
+  if (channel->mNumScalingKeys > 0)
+    scale = Lerp(channel->mScalingKeys, channel->mNumScalingKeys, time);
   if (channel->mNumRotationKeys > 0) {
     double f;
     const int k = Segment(channel->mRotationKeys, channel->mNumRotationKeys, time, &f);
@@ -87,8 +88,9 @@ aiMatrix4x4 GlobalAt(const aiNode* node, const aiAnimation* animation, double ti
 
 // Raw vertices (parts in scene order) skinned the way assimp describes it:
 // v = sum_b w_b * GlobalNodeTransform_b(time) * OffsetMatrix_b * v_bind, in mm.
-std::vector<Eigen::Vector3d> AssimpSkinnedVertices(const aiScene* scene, const aiAnimation* animation,
-                                                   double time, double mm_per_unit) {
+std::vector<Eigen::Vector3d> AssimpSkinnedVertices(const aiScene* scene,
+                                                   const aiAnimation* animation, double time,
+                                                   double mm_per_unit) {
   std::vector<Eigen::Vector3d> out;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
@@ -114,7 +116,8 @@ std::vector<Eigen::Vector3d> AssimpSkinnedVertices(const aiScene* scene, const a
 
 // Largest distance between our pipeline (ReadAssimpAnimation -> forward kinematics -> LBS of the
 // rest template) and assimp's own skinning, over the given frames.
-double MaxAnimationError(const std::string& path, double fps, const std::vector<int>& frames,
+// Frames given as fractions of the motion's length.
+double MaxAnimationError(const std::string& path, double fps, const std::vector<double>& at,
                          double* max_motion_mm) {
   AssimpCharacterReport report;
   const Character character = ReadAssimpCharacter(path, {}, &report);
@@ -130,8 +133,8 @@ double MaxAnimationError(const std::string& path, double fps, const std::vector<
   ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
   double worst = 0.0;
   *max_motion_mm = 0.0;
-  for (int frame : frames) {
-    EXPECT_LT(frame, motion.NumFrames());
+  for (double fraction : at) {
+    const int frame = static_cast<int>(std::lround(fraction * (motion.NumFrames() - 1)));
     ComputeWorldFromJoint(character.skeleton, motion.frames[frame].data(), &pose);
     std::vector<Eigen::Vector3d> posed;
     LinearBlendSkinning(character.skin, pose, rest, character.mesh.vertices, &posed);
@@ -182,7 +185,8 @@ TEST(AssimpCharacterTest, BuildsBcnSkeletonSkinAndTemplate) {
 
   // The rest frames are the nodes' world transforms.
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(BcnPath(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene =
+      importer.ReadFile(BcnPath(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   ASSERT_NE(scene, nullptr);
   std::vector<RigidTransformd> rest;
   ComputeWorldFromJoint(skeleton, character.rest_dofs.data(), &rest);
@@ -206,7 +210,8 @@ TEST(AssimpCharacterTest, BuildsBcnSkeletonSkinAndTemplate) {
   const Eigen::Vector3d size = mesh.Bounds().sizes();
   EXPECT_GT(size.y(), 1700.0);  // y is up
   EXPECT_LT(size.y(), 1900.0);
-  EXPECT_LT(size.z(), 400.0);  // body depth; the mesh nodes' transforms would put the head 0.5 m off
+  EXPECT_LT(size.z(),
+            400.0);  // body depth; the mesh nodes' transforms would put the head 0.5 m off
   EXPECT_LT(size.x(), 700.0);
   const double neck_y = rest[skeleton.FindJoint("B_Neck")].translation.y();
   Eigen::Vector3d head = Eigen::Vector3d::Zero(), torso = Eigen::Vector3d::Zero();
@@ -233,11 +238,13 @@ TEST(AssimpCharacterTest, BuildsBcnSkeletonSkinAndTemplate) {
   for (int i = 0; i < skin.NumVertices(); ++i) {
     ASSERT_GT(skin.vertex_begin[i + 1], skin.vertex_begin[i]) << i;
     double sum = 0.0;
-    for (int k = skin.vertex_begin[i]; k < skin.vertex_begin[i + 1]; ++k) sum += skin.influence_weight[k];
+    for (int k = skin.vertex_begin[i]; k < skin.vertex_begin[i + 1]; ++k)
+      sum += skin.influence_weight[k];
     EXPECT_NEAR(sum, 1.0, 1e-9) << i;
   }
   // The weld map is consistent: representatives map to themselves, positions are within 0.1 mm.
-  for (int i = 0; i < mesh.NumVertices(); ++i) EXPECT_EQ(report.vertex_of_raw[report.raw_of_vertex[i]], i);
+  for (int i = 0; i < mesh.NumVertices(); ++i)
+    EXPECT_EQ(report.vertex_of_raw[report.raw_of_vertex[i]], i);
 }
 
 TEST(AssimpCharacterTest, WeldDistanceControlsMerging) {
@@ -278,23 +285,39 @@ TEST(AssimpCharacterTest, SamplesBcnAnimationAtKeyRate) {
 TEST(AssimpCharacterTest, OurSkinningMatchesAssimpAnimation) {
   DEEPCAP_REQUIRE_FILE(BcnPath());
   double moved = 0.0;
-  // Key frames, and 24 fps frames that fall between keys (interpolation must agree too).
-  EXPECT_LT(MaxAnimationError(BcnPath(), 0.0, {0, 17, 33, 50, 66, 99}, &moved), 0.5);
+  // Key frames (30 fps: frames 0, 17, 33, 50, 66, 99), and 24 fps frames that mostly fall
+  // between keys (interpolation must agree too).
+  EXPECT_LT(MaxAnimationError(BcnPath(), 0.0, {0.0, 0.17, 0.33, 0.5, 0.67, 1.0}, &moved), 0.5);
   EXPECT_GT(moved, 100.0);
-  EXPECT_LT(MaxAnimationError(BcnPath(), 24.0, {7, 31, 55}, &moved), 0.5);
+  EXPECT_LT(MaxAnimationError(BcnPath(), 24.0, {0.09, 0.39, 0.69}, &moved), 0.5);
   EXPECT_GT(moved, 100.0);
 }
 
-TEST(AssimpCharacterTest, OtherRiggedFilesMatchAssimpToo) {
-  for (const std::string name : {"FBX/animation_with_skeleton.fbx", "FBX/huesitos.fbx"}) {
-    const std::string path = testing::AssimpModelPath(name);
-    if (!std::filesystem::exists(path)) continue;
-    double moved = 0.0;
-    const double error = MaxAnimationError(path, 0.0, {0, 5, 10, 15}, &moved);
-    printf("%s error %g moved %g\n", name.c_str(), error, moved);
-    EXPECT_LT(error, 0.5) << name;
-    EXPECT_GT(moved, 1.0) << name;
-  }
+TEST(AssimpCharacterTest, ScaledFbxRigMatchesAssimpToo) {
+  // Blender FBX: an animated armature node above the bones with scale 100, weights that do not
+  // sum to one, end-effector nodes that are not bones.
+  const std::string path = testing::AssimpModelPath("FBX/huesitos.fbx");
+  DEEPCAP_REQUIRE_FILE(path);
+  AssimpCharacterReport report;
+  const Character character = ReadAssimpCharacter(path, {}, &report);
+  EXPECT_EQ(character.skin.NumBones(), 9);
+  EXPECT_GT(report.max_node_scale_error, 10.0);  // the 100x scale, folded into the offsets
+  EXPECT_LT(report.max_bind_mismatch_units, 1e-3);
+  double moved = 0.0;
+  EXPECT_LT(MaxAnimationError(path, 0.0, {0.0, 0.3, 0.6, 1.0}, &moved), 0.5);
+  EXPECT_GT(moved, 100.0);
+}
+
+TEST(AssimpCharacterTest, ReportsRestPoseThatIsNotTheBindPose) {
+  // Here the nodes' rest transforms differ from the bind pose: the character still loads, and
+  // the report says its template is a blend.
+  const std::string path = testing::AssimpModelPath("FBX/animation_with_skeleton.fbx");
+  DEEPCAP_REQUIRE_FILE(path);
+  AssimpCharacterReport report;
+  const Character character = ReadAssimpCharacter(path, {}, &report);
+  EXPECT_NO_THROW(character.Validate());
+  EXPECT_EQ(character.skin.NumBones(), 14);
+  EXPECT_GT(report.max_bind_mismatch_units, 1.0);
 }
 
 TEST(AssimpCharacterTest, ErrorsNameTheFile) {
@@ -309,10 +332,20 @@ TEST(AssimpCharacterTest, ErrorsNameTheFile) {
   const Character character = ReadAssimpCharacter(BcnPath());
   EXPECT_THAT(ErrorOf([&] { ReadAssimpAnimation(box, character); }),
               HasSubstr(box + ": expected an animation, found none"));
-  const std::string other = testing::AssimpModelPath("X/anim_test.x");
+  const std::string other = testing::AssimpModelPath("FBX/huesitos.fbx");
   DEEPCAP_REQUIRE_FILE(other);
   EXPECT_THAT(ErrorOf([&] { ReadAssimpAnimation(other, character); }),
               HasSubstr(other + ": expected node 'B_Root_Pelvis_L' of the character's skeleton"));
+  // A file whose bones name nodes it does not have.
+  const std::string broken = testing::AssimpModelPath("X/anim_test.x");
+  DEEPCAP_REQUIRE_FILE(broken);
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(broken); }),
+              HasSubstr(broken + ": expected a node for bone 'joint3', found none"));
+  // A skeleton that was not built by ReadAssimpCharacter.
+  Character plain = character;
+  for (Dof& dof : plain.skeleton.dofs) dof.name = "d" + dof.name;
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpAnimation(BcnPath(), plain); }),
+              HasSubstr(BcnPath() + ": expected a character built by ReadAssimpCharacter"));
 }
 
 }  // namespace

@@ -37,8 +37,10 @@ std::string WriteText(const std::string& dir, const std::string& name, const std
 // A small textured mesh whose numbers need all 17 digits.
 Mesh TexturedQuad(const std::string& texture_path) {
   Mesh mesh;
-  mesh.vertices = {{0.1, 0.2, 1.0 / 3.0}, {1e-17, -2.5, 1234.5678901234567},
-                   {-0.7, 3.0e5, 2.0 / 7.0}, {1.0, 1.0, -1.0}};
+  mesh.vertices = {{0.1, 0.2, 1.0 / 3.0},
+                   {1e-17, -2.5, 1234.5678901234567},
+                   {-0.7, 3.0e5, 2.0 / 7.0},
+                   {1.0, 1.0, -1.0}};
   mesh.faces = {{0, 1, 2}, {0, 2, 3}};
   mesh.texcoords = {{0.0, 0.0}, {1.0, 0.0}, {0.5, 1.0 / 3.0}, {0.25, 0.75}, {0.9, 0.1}};
   mesh.face_texcoords = {{0, 1, 2}, {4, 2, 3}};  // vertex 0 has two texcoords
@@ -74,8 +76,10 @@ TEST(ObjTest, ReadsDdcTemplateQuickly) {
   EXPECT_EQ(mesh.texcoords.size(), 5964u);
   EXPECT_EQ(mesh.face_texcoords.size(), 11024u);
   // mtllib ./ddc.obj.mtl names map_Kd ddc.png.
-  EXPECT_EQ(mesh.texture_path, fs::absolute(testing::DdcPath("ddc.png")).lexically_normal().string());
-  // First vertex exactly as written (colours after x y z are ignored), first face 1/1/1 2/2/2 3/3/3.
+  EXPECT_EQ(mesh.texture_path,
+            fs::absolute(testing::DdcPath("ddc.png")).lexically_normal().string());
+  // First vertex exactly as written (colours after x y z are ignored), first face 1/1/1 2/2/2
+  // 3/3/3.
   EXPECT_EQ(mesh.vertices[0], Eigen::Vector3d(485.561890, 1369.734497, 126.120674));
   EXPECT_EQ(mesh.faces[0], Eigen::Vector3i(0, 1, 2));
   EXPECT_EQ(mesh.face_texcoords[0], Eigen::Vector3i(0, 1, 2));
@@ -92,8 +96,8 @@ TEST(ObjTest, ReadsAllFaceFormsAndTriangulatesPolygons) {
                                      "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
                                      "vn 0 0 1\n"
                                      "g group\ns off\n"
-                                     "f 1/1 2/2 3/3 4/4\n"    // quad -> 2 triangles
-                                     "f 1/1/1 2/2/1 3/3/1\n"  // v/vt/vn
+                                     "f 1/1 2/2 3/3 4/4\n"      // quad -> 2 triangles
+                                     "f 1/1/1 2/2/1 3/3/1\n"    // v/vt/vn
                                      "f -4/-4 -3/-3 -2/-2\n");  // negative
   const Mesh mesh = ReadObj(path);
   ASSERT_EQ(mesh.NumFaces(), 4);
@@ -118,10 +122,9 @@ TEST(ObjTest, ResolvesMaterialTexture) {
   fs::create_directories(dir + "/tex");
   WriteText(dir, "my materials.mtl",
             "newmtl other\nKd 1 1 1\nnewmtl skin\nmap_Kd -s 1 1 1 tex/skin.png\n");
-  const std::string path =
-      WriteText(dir, "a.obj",
-                "mtllib my materials.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
-                "usemtl skin\nf 1/1 2/1 3/1\n");
+  const std::string path = WriteText(dir, "a.obj",
+                                     "mtllib my materials.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+                                     "usemtl skin\nf 1/1 2/1 3/1\n");
   EXPECT_EQ(ReadObj(path).texture_path, (fs::path(dir) / "tex" / "skin.png").string());
   // A missing .mtl leaves the mesh untextured instead of failing.
   const std::string lost = WriteText(dir, "b.obj", "mtllib gone.mtl\nusemtl x\nv 0 0 0\n");
@@ -164,16 +167,20 @@ TEST(ObjTest, BadInputNamesFileLineAndExpectation) {
               HasSubstr(range + ":4: expected vertex index in 1..3"));
   const std::string zero = WriteText(dir, "z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
   EXPECT_THAT(ErrorOf([&] { ReadObj(zero); }), HasSubstr(zero + ":4: expected vertex index"));
-  const std::string texcoord = WriteText(dir, "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n");
+  const std::string texcoord =
+      WriteText(dir, "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n");
   EXPECT_THAT(ErrorOf([&] { ReadObj(texcoord); }),
               HasSubstr(texcoord + ":5: expected texcoord index in 1..1 or -1..-1, found '2'"));
   const std::string short_face = WriteText(dir, "f.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n");
   EXPECT_THAT(ErrorOf([&] { ReadObj(short_face); }),
               HasSubstr(short_face + ":3: expected a face with at least 3 corners"));
-  const std::string mixed = WriteText(dir, "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3\n");
-  EXPECT_THAT(ErrorOf([&] { ReadObj(mixed); }), HasSubstr(mixed + ":5: expected the same corner form"));
+  const std::string mixed =
+      WriteText(dir, "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3\n");
+  EXPECT_THAT(ErrorOf([&] { ReadObj(mixed); }),
+              HasSubstr(mixed + ":5: expected the same corner form"));
   const std::string truncated = WriteText(dir, "c.obj", "v 0 0 0\nv 1 0");
-  EXPECT_THAT(ErrorOf([&] { ReadObj(truncated); }), HasSubstr(truncated + ":2: expected 'v x y z'"));
+  EXPECT_THAT(ErrorOf([&] { ReadObj(truncated); }),
+              HasSubstr(truncated + ":2: expected 'v x y z'"));
   const std::string garbage = WriteText(dir, "g.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n");
   EXPECT_THAT(ErrorOf([&] { ReadObj(garbage); }),
               HasSubstr(garbage + ":4: expected vertex index (an integer), found '3x'"));
@@ -202,6 +209,23 @@ TEST(PlyTest, ReadsAsciiWithExtraPropertiesAndElements) {
   ASSERT_TRUE(mesh.HasTexcoords());
   EXPECT_EQ(mesh.texcoords[2], Eigen::Vector2d(1, 1));
   EXPECT_EQ(mesh.face_texcoords[1], Eigen::Vector3i(0, 2, 3));
+}
+
+TEST(PlyTest, ReadsPerCornerTexcoords) {
+  const std::string dir = testing::TempDir("ply_wedge");
+  const std::string path = WriteText(dir, "w.ply",
+                                     "ply\nformat ascii 1.0\ncomment TextureFile skin.png\n"
+                                     "element vertex 3\nproperty double x\nproperty double y\n"
+                                     "property double z\nelement face 1\n"
+                                     "property list uchar int vertex_indices\n"
+                                     "property list uchar float texcoord\nend_header\n"
+                                     "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 6 0 0 1 0 0.5 1\n");
+  const Mesh mesh = ReadPly(path);
+  ASSERT_TRUE(mesh.HasTexcoords());
+  ASSERT_EQ(mesh.texcoords.size(), 3u);
+  EXPECT_EQ(mesh.texcoords[2], Eigen::Vector2d(0.5, 1.0));
+  EXPECT_EQ(mesh.face_texcoords[0], Eigen::Vector3i(0, 1, 2));
+  EXPECT_EQ(mesh.texture_path, dir + "/skin.png");
 }
 
 template <typename T>
@@ -274,36 +298,45 @@ TEST(PlyTest, DropsTexcoordsThatAreNotPerVertex) {
 
 TEST(PlyTest, BadInputNamesFileLineAndExpectation) {
   const std::string dir = testing::TempDir("ply_bad");
-  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                             "property float y\nproperty float z\nelement face 1\n"
-                             "property list uchar int vertex_indices\nend_header\n";
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
   const std::string wrong_magic = WriteText(dir, "magic.ply", "plx\nformat ascii 1.0\n");
   EXPECT_THAT(ErrorOf([&] { ReadPly(wrong_magic); }),
               HasSubstr(wrong_magic + ":1: expected 'ply', found 'plx'"));
-  const std::string wrong_format = WriteText(dir, "format.ply", "ply\nformat binary_middle_endian 1.0\n");
+  const std::string wrong_format =
+      WriteText(dir, "format.ply", "ply\nformat binary_middle_endian 1.0\n");
   EXPECT_THAT(ErrorOf([&] { ReadPly(wrong_format); }),
               HasSubstr(wrong_format + ":2: expected format ascii, binary_little_endian or "
                                        "binary_big_endian, found 'binary_middle_endian'"));
-  const std::string no_end = WriteText(dir, "noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\n");
+  const std::string no_end =
+      WriteText(dir, "noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\n");
   EXPECT_THAT(ErrorOf([&] { ReadPly(no_end); }),
               HasSubstr(no_end + ":4: expected 'end_header' (file ends early)"));
-  const std::string bad_type = WriteText(dir, "type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n");
-  EXPECT_THAT(ErrorOf([&] { ReadPly(bad_type); }), HasSubstr(bad_type + ":4: expected 'property <type> <name>'"));
-  const std::string bad_number = WriteText(dir, "number.ply", header + "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n");
-  EXPECT_THAT(ErrorOf([&] { ReadPly(bad_number); }),
-              HasSubstr(bad_number + ":11: expected a vertex element value (a number), found 'zero'"));
+  const std::string bad_type =
+      WriteText(dir, "type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n");
+  EXPECT_THAT(ErrorOf([&] { ReadPly(bad_type); }),
+              HasSubstr(bad_type + ":4: expected 'property <type> <name>'"));
+  const std::string bad_number =
+      WriteText(dir, "number.ply", header + "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(
+      ErrorOf([&] { ReadPly(bad_number); }),
+      HasSubstr(bad_number + ":11: expected a vertex element value (a number), found 'zero'"));
   const std::string truncated = WriteText(dir, "truncated.ply", header + "0 0 0\n1 0 0\n");
   EXPECT_THAT(ErrorOf([&] { ReadPly(truncated); }),
               HasSubstr(truncated + ":12: expected a vertex element (file ends early)"));
   const std::string range = WriteText(dir, "range.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
   EXPECT_THAT(ErrorOf([&] { ReadPly(range); }),
               HasSubstr(range + ":13: expected a vertex index in 0..2, found '3'"));
-  const std::string count = WriteText(dir, "count.ply", header + "0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n");
+  const std::string count =
+      WriteText(dir, "count.ply", header + "0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n");
   EXPECT_THAT(ErrorOf([&] { ReadPly(count); }),
               HasSubstr(count + ":11: expected a vertex element with 3 values, found '4 values'"));
   // Binary data cut short: the error gives the byte offset.
-  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
-                       "property float y\nproperty float z\nend_header\n";
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
   for (int k = 0; k < 4; ++k) Put<float>(&binary, 1.0f);
   const std::string short_binary = WriteText(dir, "short.ply", binary);
   EXPECT_THAT(ErrorOf([&] { ReadPly(short_binary); }),
@@ -346,6 +379,9 @@ TEST(AssimpMeshTest, MergesMeshesInWorldCoordinates) {
   // Three parts, each placed by its node (the naive, unskinned placement).
   const Mesh mesh = ReadMeshWithAssimp(path);
   EXPECT_EQ(mesh.NumFaces(), 1966 + 2036 + 1124);
+  // The nodes turn the parts z-up and move the head: this naive placement is not the skinned
+  // rest pose (see assimp_character.h), which is 378 mm deep.
+  EXPECT_GT(mesh.Bounds().sizes().y(), 600.0 / 1000.0);
 }
 
 TEST(MeshIoTest, MissingOrNonMeshFilesNameTheFile) {
