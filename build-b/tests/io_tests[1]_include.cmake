@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-b/tests/io_tests[1]_tests.cmake")
-  include("/work/main/build-b/tests/io_tests[1]_tests.cmake")
-else()
-  add_test(io_tests_NOT_BUILT io_tests_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-b/tests/model_tests[1]_tests.cmake")
-  include("/work/main/build-b/tests/model_tests[1]_tests.cmake")
-else()
-  add_test(model_tests_NOT_BUILT model_tests_NOT_BUILT)
-endif()
