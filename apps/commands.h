@@ -19,6 +19,7 @@ namespace deepcap {
 
 int RunInfo();
 int RunPose();
+int RunBuildGraph();
 
 // The character named by --character (with --landmarks and --marker_convention).
 Character LoadCharacterFromFlags();

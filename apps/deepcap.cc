@@ -25,7 +25,9 @@ struct Command {
 const Command kCommands[] = {
     {"info", RunInfo, "print a character's statistics as JSON (--character)"},
     {"pose", RunPose,
-     "pose a character or BVH skeleton through a motion; write joints, markers, landmarks"},
+     "pose a character or BVH skeleton through a motion; write joints, markers, landmarks, meshes"},
+    {"build-graph", RunBuildGraph,
+     "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},
 };
 
 void PrintUsage() {

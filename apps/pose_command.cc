@@ -1,7 +1,10 @@
 // deepcap pose --character=PATH --motion=PATH [--frames=...] [--joints_out=F.json]
 //              [--markers_out=F.json] [--landmarks_out=F.json]
+//              [--graph=GRAPH] [--deformation=FILE] [--mesh_out=DIR] [--meshes_out=FILE.meshes]
 // Poses a character (or, for a BVH without --character, the BVH's own skeleton) and writes
-// {"<frame>": {"<name>": [x, y, z]}} in world millimetres.
+// {"<frame>": {"<name>": [x, y, z]}} in world millimetres. Meshes are the template skinned by
+// dual quaternions, or, with --graph, the deformation layer (Eq. 9-10) with the per-frame A, T
+// of --deformation (io/deformation_io.h; frames without an entry are undeformed).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +15,12 @@
 #include "core/frame_selection.h"
 #include "io/assimp_character.h"
 #include "io/bvh.h"
+#include "io/deformation_io.h"
+#include "io/graph_io.h"
+#include "io/mesh_io.h"
+#include "io/skeletool_meshes.h"
+#include "layers/deformation_layer.h"
+#include "layers/skinning.h"
 #include "io/points_json.h"
 #include "io/skeletool_motion.h"
 #include "model/kinematics.h"
@@ -21,6 +30,12 @@ DEFINE_string(frames, "", "frames to pose: empty (all), 0,10,20 or a:b[:step] (b
 DEFINE_string(joints_out, "", "write joint positions (JSON)");
 DEFINE_string(markers_out, "", "write marker positions (JSON)");
 DEFINE_string(landmarks_out, "", "write landmark positions (JSON)");
+DEFINE_string(graph, "", "embedded graph (deepcap build-graph) for the deformation layer");
+DEFINE_string(deformation, "", "per-frame node rotations A and translations T (JSON)");
+DEFINE_string(mesh_out, "", "folder for one posed mesh per frame (<frame:06d>.obj or .ply)");
+DEFINE_string(mesh_format, "obj", "format of --mesh_out meshes: obj (keeps UVs) or ply");
+DEFINE_string(meshes_out, "", "write all posed meshes as a Skeletool .meshes file");
+DEFINE_string(skinning, "dqs", "skinning without a graph: dqs or lbs");
 
 namespace deepcap {
 namespace {
@@ -58,6 +73,32 @@ int RunPose() {
     throw Error("--character: expected a path (only a .bvh motion poses without a character)");
   }
   const std::vector<int> frames = ParseFrameSelection(FLAGS_frames, motion.NumFrames());
+  const bool want_meshes = !FLAGS_mesh_out.empty() || !FLAGS_meshes_out.empty();
+  if ((want_meshes || !FLAGS_graph.empty()) && !character)
+    throw Error("--mesh_out/--meshes_out/--graph: meshes need --character");
+  if (!FLAGS_deformation.empty() && FLAGS_graph.empty())
+    throw Error("--deformation: expected --graph too (A and T act on graph nodes)");
+  if (FLAGS_mesh_format != "obj" && FLAGS_mesh_format != "ply")
+    throw Error("--mesh_format: expected obj or ply, found '" + FLAGS_mesh_format + "'");
+  if (FLAGS_skinning != "dqs" && FLAGS_skinning != "lbs")
+    throw Error("--skinning: expected dqs or lbs, found '" + FLAGS_skinning + "'");
+  EmbeddedGraph graph;
+  DeformationSequence deformation;
+  std::optional<DeformationLayer> layer;
+  if (!FLAGS_graph.empty()) {
+    graph = ReadEmbeddedGraph(FLAGS_graph, character->mesh.NumVertices());
+    layer.emplace(*character, graph);
+    if (!FLAGS_deformation.empty()) deformation = ReadDeformation(FLAGS_deformation, graph.NumNodes());
+  }
+  if (!FLAGS_mesh_out.empty()) std::filesystem::create_directories(FLAGS_mesh_out);
+  MeshSequence meshes;
+  std::vector<RigidTransformd> rest_joint_from_world;
+  if (character) {
+    ComputeWorldFromJoint(skeleton, character->rest_dofs.data(), &rest_joint_from_world);
+    for (RigidTransformd& t : rest_joint_from_world) t = t.Inverse();
+  }
+  DeformationOutput<double> deformed;
+  std::vector<RigidTransformd> bone_transforms;
 
   FramePoints joints, markers, landmarks;
   std::vector<RigidTransformd> world_from_joint;
@@ -77,6 +118,29 @@ int RunPose() {
       for (int k = 0; k < character->landmarks.Size(); ++k)
         l.emplace_back(character->landmarks.landmarks[k].name, points[k]);
     }
+    if (!want_meshes) continue;
+    Mesh posed = character->mesh;
+    if (layer) {
+      const auto it = deformation.frames.find(f);
+      const bool has = it != deformation.frames.end();
+      layer->Evaluate(world_from_joint, has ? it->second.euler.data() : nullptr,
+                      has ? it->second.translation.data() : nullptr, nullptr, false, &deformed);
+      posed.vertices = deformed.vertices;
+    } else {
+      ComputeBoneTransforms(character->skin, world_from_joint, rest_joint_from_world, &bone_transforms);
+      SkinPoints(character->skin, bone_transforms, character->mesh.vertices,
+                 FLAGS_skinning == "dqs" ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinearBlend,
+                 &posed.vertices);
+    }
+    if (!FLAGS_mesh_out.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06d.%s", f, FLAGS_mesh_format.c_str());
+      WriteMesh((std::filesystem::path(FLAGS_mesh_out) / name).string(), posed);
+    }
+    if (!FLAGS_meshes_out.empty()) {
+      meshes.frame_ids.push_back(f);
+      meshes.frames.push_back(std::move(posed.vertices));
+    }
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -86,6 +150,7 @@ int RunPose() {
     if (!character) throw Error("--landmarks_out: landmarks need --character");
     WriteFramePoints(FLAGS_landmarks_out, landmarks);
   }
+  if (!FLAGS_meshes_out.empty()) WriteSkeletoolMeshes(FLAGS_meshes_out, meshes);
 
   std::printf("posed %zu of %d frames (%d joints, %d markers, %d landmarks) in %.3f ms\n",
               frames.size(), motion.NumFrames(), skeleton.NumJoints(), skeleton.NumMarkers(),

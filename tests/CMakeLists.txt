@@ -21,5 +21,12 @@ deepcap_layer_tests(core core Ceres::ceres)
 deepcap_layer_tests(model io opencv_calib3d Ceres::ceres)
 deepcap_layer_tests(io io opencv_calib3d)
 deepcap_layer_tests(layers layers Ceres::ceres)
+deepcap_layer_tests(render render opencv_imgproc)
+deepcap_layer_tests(losses losses Ceres::ceres)
 
 add_subdirectory(benchmarks)
+
+# End-to-end checks of the command-line program.
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:deepcap>
+         ${DEEPCAP_SHARED_DIR} ${DEEPCAP_ASSIMP_MODELS})
+set_tests_properties(cli PROPERTIES LABELS apps)

@@ -19,6 +19,12 @@
 
 namespace deepcap {
 
+// Keeps a template parameter out of deduction, so nullptr can be passed for optional inputs.
+template <typename T>
+struct NonDeduced {
+  using type = T;
+};
+
 template <typename T>
 struct DeformationOutput {
   std::vector<Vector3<T>> vertices;   // deformed, posed (world) vertices
@@ -46,8 +52,10 @@ class DeformationLayer {
   // world_from_joint: forward kinematics of the pose. node_euler, node_translation: A and T
   // (3 values per node each; nullptr means zero). world_from_model: applied last (nullptr: none).
   template <typename T>
-  void Evaluate(const std::vector<RigidTransform<T>>& world_from_joint, const T* node_euler,
-                const T* node_translation, const RigidTransform<T>* world_from_model,
+  void Evaluate(const std::vector<RigidTransform<T>>& world_from_joint,
+                const typename NonDeduced<T>::type* node_euler,
+                const typename NonDeduced<T>::type* node_translation,
+                const typename NonDeduced<RigidTransform<T>>::type* world_from_model,
                 bool with_normals, DeformationOutput<T>* out) const;
 
  private:
@@ -75,9 +83,10 @@ void ComputeVertexNormals(const std::vector<Eigen::Vector3i>& faces,
 
 template <typename T>
 void DeformationLayer::Evaluate(const std::vector<RigidTransform<T>>& world_from_joint,
-                                const T* node_euler, const T* node_translation,
-                                const RigidTransform<T>* world_from_model, bool with_normals,
-                                DeformationOutput<T>* out) const {
+                                const typename NonDeduced<T>::type* node_euler,
+                                const typename NonDeduced<T>::type* node_translation,
+                                const typename NonDeduced<RigidTransform<T>>::type* world_from_model,
+                                bool with_normals, DeformationOutput<T>* out) const {
   const Skin& skin = character_.skin;
   const int num_nodes = graph_.NumNodes();
   ComputeBoneTransforms(skin, world_from_joint, rest_joint_from_world_, &out->bone_transforms);

@@ -20,6 +20,22 @@ Eigen::Vector3d Camera::CenterInWorld() const {
   return -(cam_from_world.rotation.transpose() * cam_from_world.translation);
 }
 
+Eigen::Matrix<double, 2, 3> Camera::ProjectJacobian(const Eigen::Vector3d& point_in_world) const {
+  const Eigen::Vector3d p = cam_from_world * point_in_world;
+  const double iz = 1.0 / p[2];
+  const double x = p[0] * iz, y = p[1] * iz;
+  const double r2 = x * x + y * y;
+  const double d = 1 + k1 * r2 + k2 * r2 * r2;
+  const double dd = k1 + 2 * k2 * r2;  // d(d)/d(r2)
+  Eigen::Matrix2d distortion;  // of (xd, yd) = d * (x, y)
+  distortion << d + 2 * x * x * dd, 2 * x * y * dd, 2 * x * y * dd, d + 2 * y * y * dd;
+  Eigen::Matrix<double, 2, 3> normalise;
+  normalise << iz, 0, -x * iz, 0, iz, -y * iz;
+  Eigen::Matrix2d k;
+  k << fx, skew, 0, fy;
+  return k * distortion * normalise * cam_from_world.rotation;
+}
+
 double Camera::Depth(const Eigen::Vector3d& point_in_world) const {
   return (cam_from_world * point_in_world)[2];
 }

@@ -41,6 +41,9 @@ struct Camera {
     return ProjectFromCamera(p);
   }
 
+  // 2x3 Jacobian of Project at a world point (distortion included).
+  Eigen::Matrix<double, 2, 3> ProjectJacobian(const Eigen::Vector3d& point_in_world) const;
+
   // Depth (z in the camera frame) of a world point.
   double Depth(const Eigen::Vector3d& point_in_world) const;
 

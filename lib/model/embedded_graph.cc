@@ -33,7 +33,8 @@ std::vector<Eigen::Vector2i> SortedUniqueEdges(std::vector<Eigen::Vector2i> edge
 
 void CheckInputs(const Mesh& template_mesh, const std::vector<double>& vertex_rigidity) {
   template_mesh.Validate("embedded graph template");
-  if (!vertex_rigidity.empty() && static_cast<int>(vertex_rigidity.size()) != template_mesh.NumVertices())
+  if (!vertex_rigidity.empty() &&
+      static_cast<int>(vertex_rigidity.size()) != template_mesh.NumVertices())
     throw Error("embedded graph: expected " + std::to_string(template_mesh.NumVertices()) +
                 " vertex rigidities (one per template vertex), found " +
                 std::to_string(vertex_rigidity.size()));
@@ -213,8 +214,7 @@ void EmbeddedGraph::Validate(const std::string& source) const {
     if (node_vertex[k] < 0 || node_vertex[k] >= n)
       Fail(source, "node " + std::to_string(k) + ": expected a template vertex in [0, " +
                        std::to_string(n) + "), found " + std::to_string(node_vertex[k]));
-    if (node_radius[k] < 1)
-      Fail(source, "node " + std::to_string(k) + ": expected a radius >= 1");
+    if (node_radius[k] < 1) Fail(source, "node " + std::to_string(k) + ": expected a radius >= 1");
     if (!std::isfinite(node_rigidity[k]) || !node_position[k].allFinite())
       Fail(source, "node " + std::to_string(k) + ": expected finite position and rigidity");
   }
@@ -256,9 +256,9 @@ void EmbeddedGraph::Validate(const std::string& source) const {
                        std::to_string(num_nodes) + ")");
 }
 
-EmbeddedGraph BuildEmbeddedGraphFromGraphMesh(const Mesh& template_mesh, const Mesh& graph_mesh,
-                                              const std::vector<double>& vertex_rigidity,
-                                              const std::vector<Eigen::Vector3d>& landmarks_at_rest) {
+EmbeddedGraph BuildEmbeddedGraphFromGraphMesh(
+    const Mesh& template_mesh, const Mesh& graph_mesh, const std::vector<double>& vertex_rigidity,
+    const std::vector<Eigen::Vector3d>& landmarks_at_rest) {
   CheckInputs(template_mesh, vertex_rigidity);
   graph_mesh.Validate("embedded graph mesh");
   const VertexAdjacency adjacency = ComputeVertexAdjacency(template_mesh);
@@ -286,10 +286,9 @@ EmbeddedGraph BuildEmbeddedGraphFromGraphMesh(const Mesh& template_mesh, const M
                        vertex_rigidity, landmarks_at_rest);
 }
 
-EmbeddedGraph BuildEmbeddedGraphFromTemplate(const Mesh& template_mesh, int num_nodes,
-                                             const std::vector<double>& vertex_rigidity,
-                                             uint32_t seed,
-                                             const std::vector<Eigen::Vector3d>& landmarks_at_rest) {
+EmbeddedGraph BuildEmbeddedGraphFromTemplate(
+    const Mesh& template_mesh, int num_nodes, const std::vector<double>& vertex_rigidity,
+    uint32_t seed, const std::vector<Eigen::Vector3d>& landmarks_at_rest) {
   CheckInputs(template_mesh, vertex_rigidity);
   if (num_nodes < 1)
     throw Error("embedded graph: expected at least one node, found " + std::to_string(num_nodes));

@@ -27,10 +27,10 @@ struct EmbeddedGraph {
   int num_template_vertices = 0;
 
   // Per node k.
-  std::vector<int> node_vertex;                 // template vertex the node sits on
-  std::vector<Eigen::Vector3d> node_position;   // G_k: that vertex's rest position, mm
-  std::vector<int> node_radius;                 // r_k, in hops over template edges
-  std::vector<double> node_rigidity;            // s_k: mean rigidity of its connected vertices
+  std::vector<int> node_vertex;                // template vertex the node sits on
+  std::vector<Eigen::Vector3d> node_position;  // G_k: that vertex's rest position, mm
+  std::vector<int> node_radius;                // r_k, in hops over template edges
+  std::vector<double> node_rigidity;           // s_k: mean rigidity of its connected vertices
 
   // Node neighbours: each pair once with k < l, sorted; ARAP weight u_kl = (s_k + s_l) / 2.
   std::vector<Eigen::Vector2i> edges;
@@ -76,9 +76,8 @@ EmbeddedGraph BuildEmbeddedGraphFromGraphMesh(
 // the geodesic Voronoi cells; nodes whose cells share a mesh edge are neighbours. Radii,
 // weights and the fallback as in the graph-mesh build.
 EmbeddedGraph BuildEmbeddedGraphFromTemplate(
-    const Mesh& template_mesh, int num_nodes = 500,
-    const std::vector<double>& vertex_rigidity = {}, uint32_t seed = 0,
-    const std::vector<Eigen::Vector3d>& landmarks_at_rest = {});
+    const Mesh& template_mesh, int num_nodes = 500, const std::vector<double>& vertex_rigidity = {},
+    uint32_t seed = 0, const std::vector<Eigen::Vector3d>& landmarks_at_rest = {});
 
 // Sets graph->landmark_node: per landmark the node whose position is closest (ties: lowest).
 void AttachLandmarks(const std::vector<Eigen::Vector3d>& landmarks_at_rest, EmbeddedGraph* graph);

@@ -143,8 +143,7 @@ std::vector<double> VertexAreas(const Mesh& mesh) {
   std::vector<double> area(mesh.NumVertices(), 0.0);
   for (const Eigen::Vector3i& f : mesh.faces) {
     const Eigen::Vector3d& a = mesh.vertices[f[0]];
-    const double third =
-        (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm() / 6.0;
+    const double third = (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm() / 6.0;
     for (int c = 0; c < 3; ++c) area[f[c]] += third;
   }
   return area;
@@ -178,13 +177,12 @@ PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, int points_per_
 Eigen::Vector3i PointGrid::CellOf(const Eigen::Vector3d& p) const {
   Eigen::Vector3i c;
   for (int a = 0; a < 3; ++a)
-    c[a] = std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / cell_size_)), 0,
-                      dims_[a] - 1);
+    c[a] =
+        std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / cell_size_)), 0, dims_[a] - 1);
   return c;
 }
 
-int PointGrid::Closest(const Eigen::Vector3d& query,
-                       const std::function<bool(int)>& accept) const {
+int PointGrid::Closest(const Eigen::Vector3d& query, const std::function<bool(int)>& accept) const {
   const Eigen::Vector3i center = CellOf(query);
   const int max_ring = dims_.maxCoeff();
   int best = -1;

@@ -84,7 +84,9 @@ class PointGrid {
 
  private:
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
-  int CellIndex(const Eigen::Vector3i& c) const { return (c.z() * dims_.y() + c.y()) * dims_.x() + c.x(); }
+  int CellIndex(const Eigen::Vector3i& c) const {
+    return (c.z() * dims_.y() + c.y()) * dims_.x() + c.x();
+  }
 
   const std::vector<Eigen::Vector3d>& points_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();

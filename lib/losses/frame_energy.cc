@@ -1,0 +1,144 @@
+#include "losses/frame_energy.h"
+
+#include "core/error.h"
+#include "losses/arap_cost.h"
+#include "losses/keypoint_graph_cost.h"
+#include "losses/limit_cost.h"
+#include "losses/silhouette_cost.h"
+
+namespace deepcap {
+
+FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
+                         const FrameObservations& observations, const LossWeights& weights,
+                         unsigned terms)
+    : character_(character),
+      graph_(graph),
+      rig_(rig),
+      observations_(observations),
+      weights_(weights),
+      terms_(terms) {
+  if ((terms & kDeformationTerms) && !graph) throw Error("frame energy: deformation terms need a graph");
+  state_ = std::make_unique<FrameState>(character, graph, rig);
+  state_->depth_aware_boundary = weights.depth_aware_boundary;
+  ceres::Problem::Options options;
+  options.evaluation_callback = state_.get();
+  options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  problem_ = std::make_unique<ceres::Problem>(options);
+  std::vector<double> lambda = weights.landmark_weights;
+  if (lambda.empty()) lambda.assign(character.landmarks.Size(), 1.0);
+
+  if (terms & kKeypointTerm) {
+    KeypointCostOptions kp;
+    kp.weight = weights.keypoint;
+    keypoint_cost_ = new KeypointCost(character.skeleton, character.landmarks, rig, observations, kp);
+    keypoint_cost_->SetLandmarkWeights(lambda);
+    AddBlock(kKeypointTerm, keypoint_cost_, nullptr, {dofs_block(), translation_block()});
+  }
+  if (terms & kLimitTerm) {
+    AddBlock(kLimitTerm, new LimitCost(character.skeleton, weights.limit), nullptr, {dofs_block()});
+  }
+  if (terms & kSilhouetteTerm) {
+    for (int i = 0; i < character.mesh.NumVertices(); ++i) {
+      std::vector<double*> blocks;
+      for (int e = graph->vertex_begin[i]; e < graph->vertex_begin[i + 1]; ++e) {
+        blocks.push_back(euler_block(graph->vertex_node[e]));
+        blocks.push_back(node_translation_block(graph->vertex_node[e]));
+      }
+      AddBlock(kSilhouetteTerm, new SilhouetteCost(*state_, observations, i, weights.silhouette),
+               nullptr, blocks);
+    }
+  }
+  if (terms & kKeypointGraphTerm) {
+    for (int m = 0; m < character.landmarks.Size(); ++m) {
+      const int g = graph->landmark_node[m];
+      AddBlock(kKeypointGraphTerm,
+               MakeKeypointGraphCost(*state_, observations, m, weights.keypoint_graph, lambda[m]).release(),
+               nullptr, {euler_block(g), node_translation_block(g)});
+    }
+  }
+  if (terms & kArapTerm) {
+    for (int e = 0; e < graph->NumEdges(); ++e) {
+      const int k = graph->edges[e][0], l = graph->edges[e][1];
+      for (const auto& [from, to] : {std::pair{k, l}, std::pair{l, k}}) {
+        AddBlock(kArapTerm, MakeArapCost(*graph, from, to).release(),
+                 MakeArapLoss(weights.arap, graph->edge_weight[e], weights.arap_soft_l1_scale_mm).release(),
+                 {euler_block(from), node_translation_block(from), node_translation_block(to)});
+      }
+    }
+  }
+}
+
+void FrameEnergy::AddBlock(LossTerm term, ceres::CostFunction* cost, ceres::LossFunction* loss,
+                           const std::vector<double*>& blocks) {
+  blocks_by_term_[term].push_back(problem_->AddResidualBlock(cost, loss, blocks));
+}
+
+std::vector<double*> FrameEnergy::Blocks(unsigned groups) {
+  std::vector<double*> blocks;
+  auto add = [&](double* block) {
+    if (problem_->HasParameterBlock(block)) blocks.push_back(block);
+  };
+  if (groups & kDofsGroup) add(dofs_block());
+  if (groups & kTranslationGroup) add(translation_block());
+  if (groups & kNodeEulerGroup)
+    for (int k = 0; k < state_->NumNodes(); ++k) add(euler_block(k));
+  if (groups & kNodeTranslationGroup)
+    for (int k = 0; k < state_->NumNodes(); ++k) add(node_translation_block(k));
+  return blocks;
+}
+
+void FrameEnergy::SetGroupsConstant(unsigned groups, bool constant) {
+  for (double* block : Blocks(groups)) {
+    if (constant) {
+      problem_->SetParameterBlockConstant(block);
+    } else {
+      problem_->SetParameterBlockVariable(block);
+    }
+  }
+}
+
+double FrameEnergy::Evaluate(unsigned groups, Eigen::VectorXd* gradient) {
+  ceres::Problem::EvaluateOptions options;
+  options.parameter_blocks = Blocks(groups);
+  options.apply_loss_function = true;
+  options.num_threads = 1;
+  double cost = 0;
+  std::vector<double> g;
+  problem_->Evaluate(options, &cost, nullptr, gradient ? &g : nullptr, nullptr);
+  if (gradient) *gradient = Eigen::Map<Eigen::VectorXd>(g.data(), static_cast<int>(g.size()));
+  return cost;
+}
+
+std::map<LossTerm, double> FrameEnergy::CostPerTerm() {
+  std::map<LossTerm, double> costs;
+  for (const auto& [term, ids] : blocks_by_term_) {
+    ceres::Problem::EvaluateOptions options;
+    options.residual_blocks = ids;
+    options.num_threads = 1;
+    double cost = 0;
+    problem_->Evaluate(options, &cost, nullptr, nullptr, nullptr);
+    costs[term] = cost;
+  }
+  return costs;
+}
+
+void FrameEnergy::SetLandmarkWeights(const std::vector<double>& lambda) {
+  if (static_cast<int>(lambda.size()) != character_.landmarks.Size())
+    throw Error("frame energy: expected one landmark weight per landmark");
+  weights_.landmark_weights = lambda;
+  if (keypoint_cost_) keypoint_cost_->SetLandmarkWeights(lambda);
+  // The keypoint-graph functors bake lambda in; rebuild them.
+  if (terms_ & kKeypointGraphTerm) {
+    for (ceres::ResidualBlockId id : blocks_by_term_[kKeypointGraphTerm]) problem_->RemoveResidualBlock(id);
+    blocks_by_term_[kKeypointGraphTerm].clear();
+    for (int m = 0; m < character_.landmarks.Size(); ++m) {
+      const int g = graph_->landmark_node[m];
+      AddBlock(kKeypointGraphTerm,
+               MakeKeypointGraphCost(*state_, observations_, m, weights_.keypoint_graph, lambda[m]).release(),
+               nullptr, {euler_block(g), node_translation_block(g)});
+    }
+  }
+}
+
+}  // namespace deepcap

@@ -1,0 +1,90 @@
+// The parameters of one frame and the model evaluated at them, shared by all cost functors of
+// the frame. As a ceres::EvaluationCallback it re-evaluates the deformed, posed mesh, its
+// projections and the boundary vertex sets B_c at every new evaluation point, so the silhouette
+// term never works with boundaries frozen at the start.
+//   vertices_in_world = DeformationLayer(FK(dofs), A, T) + t
+// Parameter blocks (Ceres points at this object's storage): dofs (D), t (3), and per node k
+// A_k = node_euler[3k..3k+2] (Euler ZYX, rad) and T_k = node_translation[3k..3k+2] (mm).
+#pragma once
+
+#include <ceres/evaluation_callback.h>
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "layers/deformation_layer.h"
+#include "losses/observations.h"
+#include "model/camera.h"
+#include "model/character.h"
+#include "model/embedded_graph.h"
+#include "render/rasterizer.h"
+
+namespace deepcap {
+
+class FrameState final : public ceres::EvaluationCallback {
+ public:
+  // All references must outlive the state. `graph` may be null (pose-only frames).
+  FrameState(const Character& character, const EmbeddedGraph* graph, const Rig& rig);
+
+  // Parameter storage. Ceres parameter blocks point into these: write values into them, never
+  // assign a vector of another size or move one in (that would move the storage).
+  Eigen::VectorXd dofs;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  std::vector<double> node_euler;
+  std::vector<double> node_translation;
+
+  bool depth_aware_boundary = false;  // drop boundary vertices hidden by other surfaces
+  double depth_tolerance_mm = 20.0;
+
+  // Re-evaluates the model at the current parameters.
+  void Update();
+  void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
+
+  const Character& character() const { return character_; }
+  const EmbeddedGraph* graph() const { return graph_; }
+  const Rig& rig() const { return rig_; }
+  int NumNodes() const { return graph_ ? graph_->NumNodes() : 0; }
+
+  // Evaluated model (valid after Update()).
+  const std::vector<Eigen::Vector3d>& vertices_in_world() const { return vertices_in_world_; }
+  const std::vector<Eigen::Vector3d>& normals_in_world() const { return deformed_.normals; }
+  const std::vector<Eigen::Vector3d>& landmarks_in_world() const { return landmarks_in_world_; }
+  const std::vector<Eigen::Vector2d>& projected(int camera) const { return projected_[camera]; }
+  bool IsBoundary(int camera, int vertex) const { return boundary_flags_[camera][vertex] != 0; }
+  const std::vector<int>& boundary(int camera) const { return boundary_[camera]; }
+  // Node skinning transform (R_sk,k, t_sk,k) of the current pose, t not included.
+  const RigidTransformd& node_skinning(int k) const { return deformed_.node_skinning[k]; }
+  // sum_k w_ik R_sk,k: the vertex's blended skinning rotation (its Jacobian factor).
+  const Eigen::Matrix3d& vertex_skinning_rotation(int i) const { return vertex_skinning_[i]; }
+  // sum_k w_ik t_sk,k + t: with the rotation above, V_i = S_i Y_i + s_i (Eq. 10, then t).
+  const Eigen::Vector3d& vertex_skinning_translation(int i) const { return vertex_skinning_t_[i]; }
+  // dR(A_k)/dA_k[c] for c = 0, 1, 2.
+  const Eigen::Matrix3d& node_rotation_derivative(int k, int c) const { return node_rotation_derivative_[3 * k + c]; }
+  int evaluations() const { return evaluations_; }
+
+ private:
+  const Character& character_;
+  const EmbeddedGraph* graph_;
+  const Rig& rig_;
+  std::unique_ptr<DeformationLayer> layer_;
+  std::vector<RigidTransformd> world_from_joint_;
+  DeformationOutput<double> deformed_;
+  std::vector<Eigen::Vector3d> vertices_in_world_;
+  std::vector<Eigen::Vector3d> landmarks_in_world_;
+  std::vector<Eigen::Matrix3d> vertex_skinning_;
+  std::vector<Eigen::Vector3d> vertex_skinning_t_;
+  std::vector<Eigen::Matrix3d> node_rotation_derivative_;
+  std::vector<std::vector<Eigen::Vector2d>> projected_;
+  std::vector<std::vector<double>> vertex_depth_;
+  std::vector<std::vector<int>> boundary_;
+  std::vector<std::vector<unsigned char>> boundary_flags_;
+  std::vector<cv::Mat> coverage_;
+  Rasterizer rasterizer_;
+  RasterBuffers buffers_;
+  int evaluations_ = 0;
+};
+
+// dR/da, dR/db, dR/dc of R = Rz(c) Ry(b) Rx(a).
+void EulerZYXDerivatives(const double* euler, Eigen::Matrix3d derivatives[3]);
+
+}  // namespace deepcap

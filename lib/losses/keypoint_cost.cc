@@ -1,0 +1,247 @@
+#include "losses/keypoint_cost.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "model/kinematics.h"
+
+namespace deepcap {
+namespace {
+
+// Per-thread buffers, so that Evaluate is const, thread-safe and allocation-free once warm.
+struct Scratch {
+  std::vector<RigidTransformd> world_from_joint;
+  std::vector<Eigen::Vector3d> fk_landmarks;  // FK output, before world_from_model
+  std::vector<Eigen::Vector3d> landmarks;     // P_m
+  std::vector<Eigen::Vector3d> rotated;       // world_from_model * FK_m (x_m)
+  std::vector<Eigen::Matrix<double, 2, 3>> projection_jacobians;  // scaled, [c M + m]
+  Eigen::Matrix3Xd fk_columns;                                    // dFK_m / d dof per pattern entry
+  Eigen::Matrix3Xd columns;               // dx_m / d dof = R_model * fk_columns
+  Eigen::MatrixX3d translation_jacobian;  // (dt / d dofs)^T, D x 3: three contiguous D-rows
+};
+
+Scratch& GetScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// d pixel / d point_in_world (2 x 3) for a point in camera coordinates p = R X + t.
+Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Camera& camera, const Eigen::Vector3d& p) {
+  const double inv_z = 1.0 / p[2];
+  const double x = p[0] * inv_z, y = p[1] * inv_z;
+  const double r2 = x * x + y * y;
+  const double d = 1.0 + camera.k1 * r2 + camera.k2 * r2 * r2;
+  const double dd = camera.k1 + 2.0 * camera.k2 * r2;  // d d / d r2
+  // d (x d, y d) / d (x, y)
+  Eigen::Matrix2d distortion;
+  distortion << d + 2.0 * x * x * dd, 2.0 * x * y * dd, 2.0 * x * y * dd, d + 2.0 * y * y * dd;
+  Eigen::Matrix2d intrinsics;
+  intrinsics << camera.fx, camera.skew, 0.0, camera.fy;
+  Eigen::Matrix<double, 2, 3> normalise;
+  normalise << inv_z, 0.0, -x * inv_z, 0.0, inv_z, -y * inv_z;
+  return intrinsics * distortion * normalise * camera.cam_from_world.rotation;
+}
+
+}  // namespace
+
+KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmarks, const Rig& rig,
+                           const FrameObservations& observations,
+                           const KeypointCostOptions& options)
+    : skeleton_(skeleton),
+      landmarks_(landmarks),
+      cameras_(rig.cameras),
+      options_(options),
+      landmark_jacobian_(skeleton, landmarks) {
+  const int num_cameras = NumCameras(), num_landmarks = NumLandmarks();
+  if (static_cast<int>(observations.keypoints.size()) != num_cameras) {
+    throw Error("KeypointCost: expected keypoints for " + std::to_string(num_cameras) +
+                " cameras, found " + std::to_string(observations.keypoints.size()));
+  }
+  if (!(options.weight >= 0.0)) throw Error("KeypointCost: expected a non-negative weight");
+  detections_.resize(num_cameras * num_landmarks);
+  sigma_.resize(num_cameras * num_landmarks);
+  for (int c = 0; c < num_cameras; ++c) {
+    if (static_cast<int>(observations.keypoints[c].size()) != num_landmarks) {
+      throw Error("KeypointCost: camera " + cameras_[c].name + ": expected " +
+                  std::to_string(num_landmarks) + " keypoints, found " +
+                  std::to_string(observations.keypoints[c].size()));
+    }
+    for (int m = 0; m < num_landmarks; ++m) {
+      const Eigen::Vector3d& k = observations.keypoints[c][m];
+      detections_[c * num_landmarks + m] = k.head<2>();
+      sigma_[c * num_landmarks + m] = EffectiveConfidence(k[2]);
+    }
+  }
+  lambda_.assign(num_landmarks, 1.0);
+  UpdateScales();
+
+  set_num_residuals(2 * num_cameras * num_landmarks);
+  mutable_parameter_block_sizes()->push_back(skeleton.NumDofs());
+  const bool block_mode = options.translation == KeypointTranslation::kTranslationBlock;
+  if (block_mode) {
+    mutable_parameter_block_sizes()->push_back(3);
+  } else {
+    alignment_ = GlobalAlignment::FromDetections(rig, observations.keypoints, num_landmarks,
+                                                 kMinKeypointConfidence);
+  }
+  const bool cancel_uniform = !block_mode && !alignment_.regularized();
+  kept_begin_.push_back(0);
+  for (int m = 0; m < num_landmarks; ++m) {
+    for (int e = landmark_jacobian_.EntryBegin(m); e < landmark_jacobian_.EntryBegin(m + 1); ++e) {
+      const int dof = landmark_jacobian_.entries()[e].dof;
+      if (!(cancel_uniform && landmark_jacobian_.uniform_dofs()[dof])) kept_entries_.push_back(e);
+    }
+    kept_begin_.push_back(static_cast<int>(kept_entries_.size()));
+  }
+}
+
+void KeypointCost::SetLandmarkWeights(const std::vector<double>& lambda) {
+  if (static_cast<int>(lambda.size()) != NumLandmarks()) {
+    throw Error("KeypointCost: expected " + std::to_string(NumLandmarks()) +
+                " landmark weights, found " + std::to_string(lambda.size()));
+  }
+  for (double l : lambda) {
+    if (!(l >= 0.0) || !std::isfinite(l)) {
+      throw Error("KeypointCost: expected finite non-negative landmark weights, found " +
+                  std::to_string(l));
+    }
+  }
+  lambda_ = lambda;
+  UpdateScales();
+}
+
+void KeypointCost::UpdateScales() {
+  const int num_landmarks = NumLandmarks();
+  scales_.resize(sigma_.size());
+  for (size_t i = 0; i < sigma_.size(); ++i) {
+    scales_[i] = std::sqrt(options_.weight * lambda_[i % num_landmarks] * sigma_[i]);
+  }
+}
+
+void KeypointCost::LandmarksInWorld(double const* const* parameters,
+                                    std::vector<Eigen::Vector3d>* landmarks,
+                                    Eigen::Vector3d* translation) const {
+  std::vector<RigidTransformd> world_from_joint;
+  ComputeWorldFromJoint(skeleton_, parameters[0], &world_from_joint);
+  LandmarkPositions(skeleton_, landmarks_, world_from_joint, landmarks);
+  for (Eigen::Vector3d& p : *landmarks) p = options_.world_from_model * p;
+  const Eigen::Vector3d t = options_.translation == KeypointTranslation::kTranslationBlock
+                                ? Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(parameters[1]))
+                                : alignment_.Translation(*landmarks);
+  for (Eigen::Vector3d& p : *landmarks) p += t;
+  if (translation != nullptr) *translation = t;
+}
+
+bool KeypointCost::Evaluate(double const* const* parameters, double* residuals,
+                            double** jacobians) const {
+  Scratch& s = GetScratch();
+  const int num_cameras = NumCameras(), num_landmarks = NumLandmarks();
+  const int num_dofs = skeleton_.NumDofs();
+  const bool block_mode = options_.translation == KeypointTranslation::kTranslationBlock;
+  const Eigen::Matrix3d& model_rotation = options_.world_from_model.rotation;
+
+  ComputeWorldFromJoint(skeleton_, parameters[0], &s.world_from_joint);
+  LandmarkPositions(skeleton_, landmarks_, s.world_from_joint, &s.fk_landmarks);
+  s.rotated.resize(num_landmarks);
+  for (int m = 0; m < num_landmarks; ++m)
+    s.rotated[m] = options_.world_from_model * s.fk_landmarks[m];
+  const Eigen::Vector3d t = block_mode
+                                ? Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(parameters[1]))
+                                : alignment_.Translation(s.rotated);
+  s.landmarks.resize(num_landmarks);
+  for (int m = 0; m < num_landmarks; ++m) s.landmarks[m] = s.rotated[m] + t;
+
+  const bool dof_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+  const bool t_jacobian = jacobians != nullptr && block_mode && jacobians[1] != nullptr;
+  const bool any_jacobian = dof_jacobian || t_jacobian;
+  if (any_jacobian) s.projection_jacobians.resize(num_cameras * num_landmarks);
+
+  for (int c = 0; c < num_cameras; ++c) {
+    const Camera& camera = cameras_[c];
+    for (int m = 0; m < num_landmarks; ++m) {
+      const int i = c * num_landmarks + m;
+      double* r = residuals + 2 * i;
+      const double scale = scales_[i];
+      if (scale == 0.0) {
+        r[0] = r[1] = 0.0;
+        continue;
+      }
+      const Eigen::Vector3d p = camera.cam_from_world * s.landmarks[m];
+      if (!(p[2] > 0.0)) return false;  // behind the camera: the projection means nothing
+      const Eigen::Vector2d pixel = camera.ProjectFromCamera(p);
+      r[0] = scale * (pixel[0] - detections_[i][0]);
+      r[1] = scale * (pixel[1] - detections_[i][1]);
+      if (any_jacobian) s.projection_jacobians[i] = scale * ProjectionJacobian(camera, p);
+    }
+  }
+
+  if (t_jacobian) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> jt(jacobians[1],
+                                                                             num_residuals(), 3);
+    for (int i = 0; i < num_cameras * num_landmarks; ++i) {
+      if (scales_[i] == 0.0) {
+        jt.middleRows<2>(2 * i).setZero();
+      } else {
+        jt.middleRows<2>(2 * i) = s.projection_jacobians[i];
+      }
+    }
+  }
+  if (!dof_jacobian) return true;
+
+  // d x_m / d dof per pattern entry, rotated into the world.
+  landmark_jacobian_.ComputeSparse(s.world_from_joint, s.fk_landmarks, &s.fk_columns);
+  s.columns.resize(3, s.fk_columns.cols());
+  s.columns.noalias() = model_rotation * s.fk_columns;
+  const auto& entries = landmark_jacobian_.entries();
+
+  if (!block_mode) {
+    // dt / d dof = sum_n G_n dx_n / d dof, stored as three rows of D (x, y, z).
+    s.translation_jacobian.setZero(num_dofs, 3);
+    for (int n = 0; n < num_landmarks; ++n) {
+      if (!alignment_.Uses(n)) continue;
+      const Eigen::Matrix3d& g = alignment_.TranslationJacobian(n);
+      for (int k = kept_begin_[n]; k < kept_begin_[n + 1]; ++k) {
+        const int e = kept_entries_[k];
+        s.translation_jacobian.row(entries[e].dof).noalias() += (g * s.columns.col(e)).transpose();
+      }
+    }
+  }
+
+  for (int c = 0; c < num_cameras; ++c) {
+    for (int m = 0; m < num_landmarks; ++m) {
+      const int i = c * num_landmarks + m;
+      double* row0 = jacobians[0] + (2 * i) * num_dofs;
+      double* row1 = row0 + num_dofs;
+      Eigen::Map<Eigen::RowVectorXd> r0(row0, num_dofs), r1(row1, num_dofs);
+      if (scales_[i] == 0.0) {
+        r0.setZero();
+        r1.setZero();
+        continue;
+      }
+      const Eigen::Matrix<double, 2, 3>& jp = s.projection_jacobians[i];
+      if (block_mode) {
+        r0.setZero();
+        r1.setZero();
+      } else {
+        // Every DOF that moves a used landmark moves t: whole rows, written in one pass.
+        const auto& tj = s.translation_jacobian;
+        r0 = jp(0, 0) * tj.col(0).transpose() + jp(0, 1) * tj.col(1).transpose() +
+             jp(0, 2) * tj.col(2).transpose();
+        r1 = jp(1, 0) * tj.col(0).transpose() + jp(1, 1) * tj.col(1).transpose() +
+             jp(1, 2) * tj.col(2).transpose();
+      }
+      for (int k = kept_begin_[m]; k < kept_begin_[m + 1]; ++k) {
+        const int e = kept_entries_[k];
+        const int d = entries[e].dof;
+        const Eigen::Vector3d dx = s.columns.col(e);
+        row0[d] += jp.row(0).dot(dx);
+        row1[d] += jp.row(1).dot(dx);
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace deepcap

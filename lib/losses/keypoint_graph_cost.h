@@ -1,0 +1,25 @@
+// Sparse keypoint graph loss L_kpg (Eq. 12) for one landmark: the landmark deformed and posed
+// through its attached graph node g (weight 1),
+//   M = S_g (R(A_g)(L^ - G_g) + G_g + T_g) + s_g + t,
+// projected into every camera: residuals sqrt(weight * lambda_m * sigma_cm) (pi_c(M) - p_cm),
+// 2 per camera, zero for missing detections (sigma < 0.4). (S_g, s_g) is the node's skinning
+// transform at the FrameState's pose (fixed in the deformation stage).
+// Parameter blocks: A_g, T_g (3 each). Autodiff (fixed-size blocks, 2C residuals).
+#pragma once
+
+#include <ceres/cost_function.h>
+
+#include <memory>
+
+#include "losses/frame_state.h"
+
+namespace deepcap {
+
+// A new cost function for landmark `landmark`; the caller owns it (or hands it to a Problem).
+// `lambda` is the landmark's hierarchical weight.
+std::unique_ptr<ceres::CostFunction> MakeKeypointGraphCost(const FrameState& state,
+                                                           const FrameObservations& observations,
+                                                           int landmark, double weight,
+                                                           double lambda = 1.0);
+
+}  // namespace deepcap

@@ -1,0 +1,96 @@
+#include "losses/silhouette_cost.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "core/rotation.h"
+
+namespace deepcap {
+
+SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations& observations,
+                               int vertex, double weight)
+    : state_(state), observations_(observations), vertex_(vertex), sqrt_weight_(std::sqrt(weight)) {
+  const EmbeddedGraph* graph = state.graph();
+  if (!graph) throw Error("silhouette cost: needs an embedded graph");
+  if (static_cast<int>(observations.distance_fields.size()) != state.rig().Size())
+    throw Error("silhouette cost: expected one distance field per camera");
+  set_num_residuals(state.rig().Size());
+  for (int e = graph->vertex_begin[vertex]; e < graph->vertex_begin[vertex + 1]; ++e) {
+    mutable_parameter_block_sizes()->push_back(3);  // A_k
+    mutable_parameter_block_sizes()->push_back(3);  // T_k
+  }
+}
+
+double SilhouetteCost::DirectionalWeight(const FrameState& state, const DistanceField& field,
+                                         int camera, int vertex) {
+  const Eigen::Vector2d& pixel = state.projected(camera)[vertex];
+  if (!field.IsForeground(pixel)) return 1.0;
+  // The vertex normal's direction in the image.
+  const Camera& cam = state.rig().cameras[camera];
+  const Eigen::Vector3d& v = state.vertices_in_world()[vertex];
+  const Eigen::Vector3d tip = v + 10.0 * state.normals_in_world()[vertex];
+  const Eigen::Vector2d normal_2d = cam.Project<double>(tip) - pixel;
+  return normal_2d.dot(field.OutwardNormal(pixel)) < 0 ? 0.0 : 1.0;
+}
+
+bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals,
+                              double** jacobians) const {
+  const EmbeddedGraph& graph = *state_.graph();
+  const int begin = graph.vertex_begin[vertex_], count = graph.vertex_begin[vertex_ + 1] - begin;
+  const int cameras = state_.rig().Size();
+  bool any_boundary = false;
+  for (int c = 0; c < cameras; ++c) any_boundary |= state_.IsBoundary(c, vertex_);
+  if (!any_boundary) {  // the common case: nothing to pull
+    std::fill(residuals, residuals + cameras, 0.0);
+    if (jacobians) {
+      for (int b = 0; b < 2 * count; ++b)
+        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3 * cameras, 0.0);
+    }
+    return true;
+  }
+  // Y = sum_k w_k (R(A_k)(V^ - G_k) + G_k + T_k), V = S Y + s (Eq. 9, 10 and t).
+  const Eigen::Vector3d& rest = state_.character().mesh.vertices[vertex_];
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();
+  for (int e = 0; e < count; ++e) {
+    const int k = graph.vertex_node[begin + e];
+    const Eigen::Vector3d& g = graph.node_position[k];
+    const Eigen::Map<const Eigen::Vector3d> t(parameters[2 * e + 1]);
+    y += graph.vertex_weight[begin + e] * (EulerZYXToRotationMatrix(parameters[2 * e]) * (rest - g) + g + t);
+  }
+  const Eigen::Matrix3d& skinning = state_.vertex_skinning_rotation(vertex_);
+  const Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
+
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = Eigen::MatrixXd::Zero(cameras, 3);
+  for (int c = 0; c < cameras; ++c) {
+    residuals[c] = 0.0;
+    if (!state_.IsBoundary(c, vertex_)) continue;
+    const DistanceField& field = observations_.distance_fields[c];
+    const double scale = sqrt_weight_ * DirectionalWeight(state_, field, c, vertex_);
+    if (scale == 0.0) continue;
+    const Camera& camera = state_.rig().cameras[c];
+    Eigen::Vector2d gradient;
+    residuals[c] = scale * field.ValueAndGradient(camera.Project<double>(v), &gradient);
+    if (jacobians) dr_dy.row(c) = scale * gradient.transpose() * camera.ProjectJacobian(v) * skinning;
+  }
+  if (!jacobians) return true;
+  Eigen::Matrix3d derivatives[3];
+  for (int e = 0; e < count; ++e) {
+    const int k = graph.vertex_node[begin + e];
+    const double w = graph.vertex_weight[begin + e];
+    if (jacobians[2 * e]) {
+      EulerZYXDerivatives(parameters[2 * e], derivatives);
+      const Eigen::Vector3d local = rest - graph.node_position[k];
+      Eigen::Matrix3d dy_da;
+      for (int a = 0; a < 3; ++a) dy_da.col(a) = w * (derivatives[a] * local);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e], cameras, 3) =
+          dr_dy * dy_da;
+    }
+    if (jacobians[2 * e + 1]) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1], cameras, 3) =
+          w * dr_dy;
+    }
+  }
+  return true;
+}
+
+}  // namespace deepcap

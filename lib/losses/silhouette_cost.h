@@ -1,0 +1,40 @@
+// Non-rigid silhouette loss L_sil (Eq. 11) for one template vertex over all cameras: residual
+// for camera c is sqrt(weight * rho_ci) * D_c(pi_c(V_i)) when vertex i is in the boundary set
+// B_c at the current evaluation point, and 0 otherwise (so the problem's structure stays fixed
+// while B_c changes). D_c is the signed distance to the mask contour (px).
+// Directional weight rho (DESIGN.md 4.3): the original flips the pull for a boundary vertex
+// inside the foreground whose 2D normal disagrees with the image's outward normal. A flipped
+// pull is not the gradient of any cost, which a trust-region solver needs, so such vertices get
+// rho = 0 (no pull) and all others rho = 1.
+// Parameter blocks: A_k, T_k (3 each) for every node k of the vertex, in the graph's order.
+// The pose and the boundary sets come from the FrameState (the pose is fixed in the deformation
+// stage); the vertex itself is recomputed from the A_k, T_k passed in, so the cost is exact for
+// any parameter values (as GradientChecker needs). Analytic Jacobian.
+#pragma once
+
+#include <ceres/cost_function.h>
+
+#include "losses/frame_state.h"
+
+namespace deepcap {
+
+class SilhouetteCost final : public ceres::CostFunction {
+ public:
+  SilhouetteCost(const FrameState& state, const FrameObservations& observations, int vertex,
+                 double weight);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+  // The directional weight rho in {0, 1} of vertex `vertex` in camera `camera` (see above).
+  static double DirectionalWeight(const FrameState& state, const DistanceField& field,
+                                  int camera, int vertex);
+
+ private:
+  const FrameState& state_;
+  const FrameObservations& observations_;
+  const int vertex_;
+  const double sqrt_weight_;
+};
+
+}  // namespace deepcap

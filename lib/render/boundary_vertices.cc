@@ -1,0 +1,78 @@
+#include "render/boundary_vertices.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace deepcap {
+namespace {
+
+// Rounded pixel of a projection; false outside the image (NaN included).
+bool RoundedPixel(const Eigen::Vector2d& p, int width, int height, int* x, int* y) {
+  const double fx = std::floor(p[0] + 0.5), fy = std::floor(p[1] + 0.5);
+  if (!(fx >= 0 && fx < width && fy >= 0 && fy < height)) return false;
+  *x = static_cast<int>(fx);
+  *y = static_cast<int>(fy);
+  return true;
+}
+
+// Window pixels outside the image are ignored (neither covered nor uncovered), so a body cut by
+// the image border does not get boundary vertices along the border.
+void CheckCoverage(const cv::Mat& coverage) {
+  if (coverage.type() != CV_8U) throw Error("FindBoundaryVertices: coverage must be CV_8U");
+}
+
+}  // namespace
+
+void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const cv::Mat& coverage,
+                          std::vector<int>* boundary) {
+  CheckCoverage(coverage);
+  const int width = coverage.cols, height = coverage.rows;
+  const int num = static_cast<int>(projected.size());
+  for (int i = 0; i < num; ++i) {
+    int x, y;
+    if (!RoundedPixel(projected[i], width, height, &x, &y)) continue;
+    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, width - 1);
+    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, height - 1);
+    bool uncovered = false;
+    for (int v = y0; v <= y1 && !uncovered; ++v) {
+      const uchar* row = coverage.ptr<uchar>(v);
+      for (int u = x0; u <= x1; ++u) uncovered |= row[u] == 0;
+    }
+    if (uncovered) boundary->push_back(i);
+  }
+}
+
+void FindVisibleBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
+                                 const std::vector<double>& vertex_depth, const cv::Mat& coverage,
+                                 const cv::Mat& depth, double depth_tolerance_mm,
+                                 std::vector<int>* boundary) {
+  CheckCoverage(coverage);
+  if (depth.type() != CV_32F || depth.size() != coverage.size())
+    throw Error("FindVisibleBoundaryVertices: depth must be CV_32F of the coverage's size");
+  if (vertex_depth.size() != projected.size())
+    throw Error("FindVisibleBoundaryVertices: expected one depth per projected vertex");
+  const int width = coverage.cols, height = coverage.rows;
+  const int num = static_cast<int>(projected.size());
+  for (int i = 0; i < num; ++i) {
+    int x, y;
+    if (!RoundedPixel(projected[i], width, height, &x, &y)) continue;
+    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, width - 1);
+    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, height - 1);
+    bool uncovered = false, visible = false;
+    for (int v = y0; v <= y1; ++v) {
+      const uchar* row = coverage.ptr<uchar>(v);
+      const float* z = depth.ptr<float>(v);
+      for (int u = x0; u <= x1; ++u) {
+        if (row[u] == 0) {
+          uncovered = true;
+        } else if (std::abs(vertex_depth[i] - z[u]) <= depth_tolerance_mm) {
+          visible = true;
+        }
+      }
+    }
+    if (uncovered && visible) boundary->push_back(i);
+  }
+}
+
+}  // namespace deepcap

@@ -1,0 +1,27 @@
+// Boundary vertices B_c of a projected mesh (DESIGN.md 4.3): vertex i is a boundary vertex in a
+// camera when some pixel of the 3x3 window around its rounded projection is not covered by the
+// mesh's coverage mask. The depth-aware variant also drops vertices hidden by other surfaces
+// (vertex depth more than `depth_tolerance_mm` behind the rendered depth at its pixel).
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace deepcap {
+
+// Appends to `boundary` the indices of boundary vertices given their projections and the mesh's
+// coverage (CV_8U). Vertices projecting outside the image (or NaN) are not boundary vertices;
+// window pixels outside the image are ignored, so a body cut by the image border gets no boundary
+// vertices along the border.
+void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const cv::Mat& coverage,
+                          std::vector<int>* boundary);
+
+// Depth-aware: also requires camera depth of the vertex within `depth_tolerance_mm` of `depth`
+// (CV_32F) at one of the window's covered pixels.
+void FindVisibleBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
+                                 const std::vector<double>& vertex_depth, const cv::Mat& coverage,
+                                 const cv::Mat& depth, double depth_tolerance_mm,
+                                 std::vector<int>* boundary);
+
+}  // namespace deepcap

@@ -1,0 +1,390 @@
+#include "render/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+namespace deepcap {
+namespace {
+
+constexpr double kSubpixel = 256.0;                 // fixed point: 1/256 px
+constexpr double kMaxPixelCoordinate = 1 << 20;     // keeps every product below 2^60
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// Exact x bound of one edge along the rows: f = floor(R(y) / d) with R(y + 1) = R(y) + q d + r,
+// carried with its remainder (a Bresenham-style walk: integer adds only, no rounding, and no
+// branch, as the carry is unpredictable).
+struct EdgeWalk {
+  int64_t f, rem, q, r, d;
+  void Step() {
+    f += q;
+    rem += r;
+    const int64_t carry = -static_cast<int64_t>(rem >= d);  // all ones or zero
+    f -= carry;
+    rem -= d & carry;
+  }
+};
+
+// One triangle prepared for scan conversion. Edge k runs from vertex k+1 to vertex k+2 (mod 3),
+// so E_k is proportional to the barycentric weight of vertex k. The triangle is oriented so
+// that E_k > 0 inside; E_k(x, y) = step_x[k] * x + step_y[k] * y + offset[k] at pixel (x, y),
+// exact in integers. Pixels on an edge that is not a top or left edge need E_k >= 1 (the
+// top-left rule). Each non-horizontal edge bounds the rows' spans from the left (`lower`) or
+// the right (`upper`); horizontal edges only limit the rows.
+struct Triangle {
+  int64_t step_x[3], step_y[3], offset[3];
+  int64_t area2;  // = E_k at vertex k
+  int order[3];   // the face corner of each oriented vertex
+  int x_begin, x_end, y_begin, y_end;  // bounding box clipped to the image, half-open
+  EdgeWalk lower[3], upper[3];         // lower: x >= -f; upper: x <= f
+  int num_lower, num_upper;            // (1, 2), (2, 1) or, with a horizontal edge, (1, 1)
+};
+
+int64_t FloorDiv(int64_t a, int64_t b) {  // b > 0
+  const int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+int64_t CeilDiv(int64_t a, int64_t b) { return -FloorDiv(-a, b); }
+
+// Round half away from zero; |x| is small enough (checked by the caller) for the conversion.
+int64_t RoundToInt64(double x) { return static_cast<int64_t>(x < 0 ? x - 0.5 : x + 0.5); }
+
+// floor(a / b) for b > 0 without an integer division: the double quotient is within a unit for
+// the magnitudes here (|a| < 2^60, b >= 256), and the remainder fixes it.
+void FloorDivMod(int64_t a, int64_t b, int64_t* quotient, int64_t* remainder) {
+  // Truncation may be one off for negative quotients; the loops below settle it.
+  int64_t q = static_cast<int64_t>(static_cast<double>(a) / static_cast<double>(b));
+  int64_t r = a - q * b;
+  while (r < 0) r += b, --q;
+  while (r >= b) r -= b, ++q;
+  *quotient = q;
+  *remainder = r;
+}
+
+EdgeWalk StartWalk(int64_t value, int64_t row_step, int64_t d) {
+  EdgeWalk w;
+  w.d = d;
+  FloorDivMod(value, d, &w.f, &w.rem);
+  FloorDivMod(row_step, d, &w.q, &w.r);
+  return w;
+}
+
+// False when the triangle is degenerate, covers no pixel centre of the image or is not
+// representable.
+bool SetUpTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                   int width, int height, Triangle* t) {
+  const Eigen::Vector2d* p[3] = {&p0, &p1, &p2};
+  int64_t vx[3], vy[3];
+  for (int k = 0; k < 3; ++k) {
+    const double x = (*p[k])[0], y = (*p[k])[1];
+    // Written so that NaN fails too.
+    if (!(std::abs(x) < kMaxPixelCoordinate && std::abs(y) < kMaxPixelCoordinate)) return false;
+    vx[k] = RoundToInt64(x * kSubpixel);
+    vy[k] = RoundToInt64(y * kSubpixel);
+  }
+  const int64_t s = static_cast<int64_t>(kSubpixel);
+  const int64_t min_x = std::min({vx[0], vx[1], vx[2]}), max_x = std::max({vx[0], vx[1], vx[2]});
+  const int64_t min_y = std::min({vy[0], vy[1], vy[2]}), max_y = std::max({vy[0], vy[1], vy[2]});
+  int64_t x_begin = std::max<int64_t>(0, CeilDiv(min_x, s));
+  int64_t x_end = std::min<int64_t>(width, FloorDiv(max_x, s) + 1);
+  int64_t y_begin = std::max<int64_t>(0, CeilDiv(min_y, s));
+  int64_t y_end = std::min<int64_t>(height, FloorDiv(max_y, s) + 1);
+  if (x_begin >= x_end || y_begin >= y_end) return false;
+  int64_t area2 = (vx[1] - vx[0]) * (vy[2] - vy[0]) - (vy[1] - vy[0]) * (vx[2] - vx[0]);
+  if (area2 == 0) return false;
+  t->order[0] = 0;
+  t->order[1] = 1;
+  t->order[2] = 2;
+  if (area2 < 0) {
+    std::swap(vx[1], vx[2]);
+    std::swap(vy[1], vy[2]);
+    std::swap(t->order[1], t->order[2]);
+    area2 = -area2;
+  }
+  t->area2 = area2;
+  int64_t bias[3];
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const int64_t dx = vx[b] - vx[a], dy = vy[b] - vy[a];
+    // E = dx * (Y - ay) - dy * (X - ax) with X = s x, Y = s y.
+    t->step_x[k] = -dy * s;
+    t->step_y[k] = dx * s;
+    t->offset[k] = dy * vx[a] - dx * vy[a];
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    bias[k] = top_left ? 0 : 1;
+    if (dy == 0) {  // E = step_y y + offset >= bias limits the rows (step_y != 0 here)
+      const int64_t value = t->offset[k] - bias[k];
+      if (t->step_y[k] > 0) {
+        y_begin = std::max(y_begin, CeilDiv(-value, t->step_y[k]));
+      } else {
+        y_end = std::min(y_end, FloorDiv(value, -t->step_y[k]) + 1);
+      }
+    }
+  }
+  if (y_begin >= y_end) return false;
+  int num_lower = 0, num_upper = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (t->step_x[k] == 0) continue;
+    // Covered when R + step_x x >= 0 with R = step_y y + offset - bias. A triangle has at most
+    // two edges of each kind.
+    const int64_t row = t->step_y[k] * y_begin + t->offset[k] - bias[k];
+    if (t->step_x[k] > 0) {  // x >= ceil(-R / step_x) = -floor(R / step_x)
+      t->lower[num_lower++] = StartWalk(row, t->step_y[k], t->step_x[k]);
+    } else {  // x <= floor(R / -step_x)
+      t->upper[num_upper++] = StartWalk(row, t->step_y[k], -t->step_x[k]);
+    }
+  }
+  t->num_lower = num_lower;
+  t->num_upper = num_upper;
+  t->x_begin = static_cast<int>(x_begin);
+  t->x_end = static_cast<int>(x_end);
+  t->y_begin = static_cast<int>(y_begin);
+  t->y_end = static_cast<int>(y_end);
+  return true;
+}
+
+// Calls span(y, x_first, x_last) for every row with covered pixels (exact), with the edge
+// counts as template arguments so that the walks stay in registers.
+template <int kLower, int kUpper, typename SpanFn>
+void ScanRows(const Triangle& t, SpanFn& span) {
+  EdgeWalk lower[kLower], upper[kUpper];
+  for (int i = 0; i < kLower; ++i) lower[i] = t.lower[i];
+  for (int i = 0; i < kUpper; ++i) upper[i] = t.upper[i];
+  const int64_t x_first = t.x_begin, x_last = t.x_end - 1;
+  for (int y = t.y_begin; y < t.y_end; ++y) {
+    int64_t lo = x_first, hi = x_last;
+    for (int i = 0; i < kLower; ++i) {
+      lo = std::max(lo, -lower[i].f);
+      lower[i].Step();
+    }
+    for (int i = 0; i < kUpper; ++i) {
+      hi = std::min(hi, upper[i].f);
+      upper[i].Step();
+    }
+    if (lo <= hi) span(y, static_cast<int>(lo), static_cast<int>(hi));
+  }
+}
+
+template <typename SpanFn>
+void ScanTriangle(const Triangle& t, SpanFn&& span) {
+  if (t.num_lower == 1 && t.num_upper == 2) {
+    ScanRows<1, 2>(t, span);
+  } else if (t.num_lower == 2 && t.num_upper == 1) {
+    ScanRows<2, 1>(t, span);
+  } else if (t.num_lower == 1 && t.num_upper == 1) {
+    ScanRows<1, 1>(t, span);
+  }  // anything else has no interior
+}
+
+// Short spans are the common case (small triangles): two overlapping stores of a power-of-two
+// width beat a loop or a memset call.
+inline void FillSpan(uchar* row, int x0, int x1) {
+  uchar* p = row + x0;
+  const size_t n = static_cast<size_t>(x1 - x0 + 1);
+  const uint64_t ones = ~uint64_t{0};
+  if (n >= 16) {
+    std::memset(p, 255, n);
+  } else if (n >= 8) {
+    std::memcpy(p, &ones, 8);
+    std::memcpy(p + n - 8, &ones, 8);
+  } else if (n >= 4) {
+    std::memcpy(p, &ones, 4);
+    std::memcpy(p + n - 4, &ones, 4);
+  } else if (n >= 2) {
+    std::memcpy(p, &ones, 2);
+    std::memcpy(p + n - 2, &ones, 2);
+  } else {
+    *p = 255;
+  }
+}
+
+cv::Vec3f SampleBilinear(const cv::Mat& image, double col, double row) {
+  col = std::clamp(col, 0.0, image.cols - 1.0);
+  row = std::clamp(row, 0.0, image.rows - 1.0);
+  const int c0 = std::min(static_cast<int>(col), std::max(image.cols - 2, 0));
+  const int r0 = std::min(static_cast<int>(row), std::max(image.rows - 2, 0));
+  const int c1 = std::min(c0 + 1, image.cols - 1), r1 = std::min(r0 + 1, image.rows - 1);
+  const float fc = static_cast<float>(col - c0), fr = static_cast<float>(row - r0);
+  const cv::Vec3b* top = image.ptr<cv::Vec3b>(r0);
+  const cv::Vec3b* bottom = image.ptr<cv::Vec3b>(r1);
+  const cv::Vec3f a(top[c0]), b(top[c1]), c(bottom[c0]), d(bottom[c1]);
+  return (a * (1 - fc) + b * fc) * (1 - fr) + (c * (1 - fc) + d * fc) * fr;
+}
+
+}  // namespace
+
+void ProjectPoints(const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
+                   std::vector<Eigen::Vector2d>* pixels) {
+  ProjectPoints(camera, points_in_world, kDefaultNearMm, pixels, nullptr);
+}
+
+void ProjectPoints(const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
+                   double near_mm, std::vector<Eigen::Vector2d>* pixels,
+                   std::vector<double>* depth_mm) {
+  const size_t n = points_in_world.size();
+  pixels->resize(n);
+  if (depth_mm != nullptr) depth_mm->resize(n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = camera.cam_from_world * points_in_world[i];
+    if (depth_mm != nullptr) (*depth_mm)[i] = p[2];
+    (*pixels)[i] = p[2] > near_mm ? camera.ProjectFromCamera(p) : Eigen::Vector2d(nan, nan);
+  }
+}
+
+void Rasterizer::RenderCoverage(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
+                                const std::vector<Eigen::Vector2d>& projected, cv::Mat* coverage) {
+  coverage->create(camera.height, camera.width, CV_8U);
+  coverage->setTo(0);
+  uchar* data = coverage->data;
+  const size_t stride = coverage->step;
+  Triangle t;
+  for (const Eigen::Vector3i& f : faces) {
+    if (!SetUpTriangle(projected[f[0]], projected[f[1]], projected[f[2]], camera.width,
+                       camera.height, &t))
+      continue;
+    ScanTriangle(t, [&](int y, int x0, int x1) { FillSpan(data + y * stride, x0, x1); });
+  }
+}
+
+void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
+                        const std::vector<Eigen::Vector3d>& vertices_in_world,
+                        const RasterOutputs& what, const Shading* shading, RasterBuffers* out) {
+  const int width = camera.width, height = camera.height;
+  const size_t n = vertices_in_world.size();
+  vertices_in_camera_.resize(n);
+  projected_.resize(n);
+  depth_.resize(n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = camera.cam_from_world * vertices_in_world[i];
+    vertices_in_camera_[i] = p;
+    depth_[i] = p[2];
+    projected_[i] = p[2] > near_mm ? camera.ProjectFromCamera(p) : Eigen::Vector2d(nan, nan);
+  }
+  if (!what.depth && !what.normals && !what.colour) {
+    RenderCoverage(camera, mesh.faces, projected_, &out->coverage);
+    return;
+  }
+
+  out->coverage.create(height, width, CV_8U);
+  out->coverage.setTo(0);
+  out->depth.create(height, width, CV_32F);
+  out->depth.setTo(kInfinity);
+  out->triangle_id.create(height, width, CV_32S);
+  out->triangle_id.setTo(-1);
+  out->barycentrics.create(height, width, CV_32FC3);
+  out->barycentrics.setTo(cv::Scalar::all(0));
+
+  Triangle t;
+  const int num_faces = mesh.NumFaces();
+  for (int face = 0; face < num_faces; ++face) {
+    const Eigen::Vector3i& f = mesh.faces[face];
+    if (!SetUpTriangle(projected_[f[0]], projected_[f[1]], projected_[f[2]], width, height, &t))
+      continue;
+    double inv_z[3];  // per oriented vertex
+    for (int k = 0; k < 3; ++k) inv_z[k] = 1.0 / depth_[f[t.order[k]]];
+    const double inv_area = 1.0 / static_cast<double>(t.area2);
+    // Perspective-correct weights w_k = lambda_k / z_k are affine along a row: walk them.
+    double step[3];
+    for (int k = 0; k < 3; ++k) step[k] = static_cast<double>(t.step_x[k]) * inv_area * inv_z[k];
+    ScanTriangle(t, [&](int y, int x0, int x1) {
+      FillSpan(out->coverage.ptr<uchar>(y), x0, x1);
+      double w[3];
+      for (int k = 0; k < 3; ++k) {
+        w[k] = static_cast<double>(t.step_y[k] * y + t.offset[k] + t.step_x[k] * x0) * inv_area *
+               inv_z[k];
+      }
+      float* depth = out->depth.ptr<float>(y);
+      int* ids = out->triangle_id.ptr<int>(y);
+      cv::Vec3f* bary = out->barycentrics.ptr<cv::Vec3f>(y);
+      for (int x = x0; x <= x1; ++x) {
+        const double sum = w[0] + w[1] + w[2];  // 1 / z
+        if (sum * depth[x] > 1.0) {              // nearer (also against +inf)
+          const double z = 1.0 / sum;
+          depth[x] = static_cast<float>(z);
+          ids[x] = face;
+          for (int k = 0; k < 3; ++k) bary[x][t.order[k]] = static_cast<float>(w[k] * z);
+        }
+        for (int k = 0; k < 3; ++k) w[k] += step[k];
+      }
+    });
+  }
+  if (!what.normals && !what.colour) return;
+
+  // Area-weighted vertex normals of the posed mesh; cross products are rotation invariant, so
+  // they are computed directly in the camera frame.
+  normals_in_camera_.assign(n, Eigen::Vector3d::Zero());
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    const Eigen::Vector3d& a = vertices_in_camera_[f[0]];
+    const Eigen::Vector3d normal = (vertices_in_camera_[f[1]] - a).cross(vertices_in_camera_[f[2]] - a);
+    for (int k = 0; k < 3; ++k) normals_in_camera_[f[k]] += normal;
+  }
+  for (Eigen::Vector3d& normal : normals_in_camera_) {
+    const double norm = normal.norm();
+    if (norm > 0) normal /= norm;
+  }
+
+  const Shading defaults;
+  const Shading& shade = shading != nullptr ? *shading : defaults;
+  const bool textured = what.colour && !shade.texture.empty() && mesh.HasTexcoords();
+  if (textured && shade.texture.type() != CV_8UC3)
+    CV_Error(cv::Error::StsBadArg, "Shading::texture must be CV_8UC3");
+  const bool vertex_coloured = what.colour && !textured && shade.vertex_rgb.size() == n;
+  const Eigen::Vector3d light = shade.light_direction_in_camera.normalized();
+  if (what.normals) {
+    out->normals.create(height, width, CV_32FC3);
+    out->normals.setTo(cv::Scalar::all(0));
+  }
+  if (what.colour) {
+    out->colour.create(height, width, CV_8UC3);
+    out->colour.setTo(cv::Scalar(shade.background[0], shade.background[1], shade.background[2]));
+  }
+  const double tex_cols = textured ? shade.texture.cols - 1.0 : 0.0;
+  const double tex_rows = textured ? shade.texture.rows - 1.0 : 0.0;
+
+  // Deferred: shade only the visible surface.
+  for (int y = 0; y < height; ++y) {
+    const int* ids = out->triangle_id.ptr<int>(y);
+    const cv::Vec3f* bary = out->barycentrics.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < width; ++x) {
+      const int face = ids[x];
+      if (face < 0) continue;
+      const Eigen::Vector3i& f = mesh.faces[face];
+      const double b[3] = {bary[x][0], bary[x][1], bary[x][2]};
+      Eigen::Vector3d normal = b[0] * normals_in_camera_[f[0]] + b[1] * normals_in_camera_[f[1]] +
+                               b[2] * normals_in_camera_[f[2]];
+      const double norm = normal.norm();
+      if (norm > 0) normal /= norm;
+      if (what.normals) {
+        out->normals.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(normal[0]),
+                                                     static_cast<float>(normal[1]),
+                                                     static_cast<float>(normal[2]));
+      }
+      if (!what.colour) continue;
+      const Eigen::Vector3d point = b[0] * vertices_in_camera_[f[0]] +
+                                    b[1] * vertices_in_camera_[f[1]] +
+                                    b[2] * vertices_in_camera_[f[2]];
+      if (normal.dot(point) > 0) normal = -normal;  // two-sided: face the camera
+      const double intensity = shade.ambient + shade.diffuse * std::max(0.0, normal.dot(light));
+      cv::Vec3f albedo(255, 255, 255);  // BGR
+      if (textured) {
+        const Eigen::Vector3i& ft = mesh.face_texcoords[face];
+        const Eigen::Vector2d uv = b[0] * mesh.texcoords[ft[0]] + b[1] * mesh.texcoords[ft[1]] +
+                                   b[2] * mesh.texcoords[ft[2]];
+        albedo = SampleBilinear(shade.texture, uv[0] * tex_cols, (1.0 - uv[1]) * tex_rows);
+      } else if (vertex_coloured) {
+        const Eigen::Vector3f rgb = static_cast<float>(b[0]) * shade.vertex_rgb[f[0]] +
+                                    static_cast<float>(b[1]) * shade.vertex_rgb[f[1]] +
+                                    static_cast<float>(b[2]) * shade.vertex_rgb[f[2]];
+        albedo = cv::Vec3f(rgb[2], rgb[1], rgb[0]) * 255.0f;
+      }
+      cv::Vec3b& pixel = out->colour.at<cv::Vec3b>(y, x);
+      for (int c = 0; c < 3; ++c) pixel[c] = cv::saturate_cast<uchar>(albedo[c] * intensity);
+    }
+  }
+}
+
+}  // namespace deepcap

@@ -1,0 +1,88 @@
+// CPU rasteriser of a triangle mesh in one camera. Pixel centres at integer coordinates
+// (OpenCV), a pixel is covered when its centre lies inside a projected triangle (top-left fill
+// rule, so shared edges are covered exactly once). Depth is camera z in mm; the nearest triangle
+// wins. Buffers are reused between calls (no allocation once sized).
+//
+// Projected vertices are snapped to 1/256 px and the edge functions are evaluated exactly in
+// 64-bit integers, so the fill rule holds exactly; triangles with a vertex farther than 2^20 px
+// from the image origin are skipped (such a vertex is practically on the camera plane).
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "model/camera.h"
+#include "model/mesh.h"
+
+namespace deepcap {
+
+// Points at or closer than this camera depth count as behind the camera.
+constexpr double kDefaultNearMm = 1.0;
+
+struct RasterOutputs {
+  bool depth = true;         // depth, triangle id and barycentrics (needed by normals, colour)
+  bool normals = false;      // interpolated vertex normals, camera frame
+  bool colour = false;       // textured (or per-vertex coloured) Lambert-shaded image
+};
+
+// Buffers not asked for by RasterOutputs are left untouched. Empty pixels hold: coverage 0,
+// depth +inf, triangle_id -1, barycentrics 0, normals 0, colour Shading::background.
+struct RasterBuffers {
+  cv::Mat coverage;      // CV_8U, 255 where covered
+  cv::Mat depth;         // CV_32F, camera z (mm); +inf where empty
+  cv::Mat triangle_id;   // CV_32S, -1 where empty
+  cv::Mat barycentrics;  // CV_32FC3, perspective-correct weights of the face's vertices 0, 1, 2
+  cv::Mat normals;       // CV_32FC3, unit normal in the camera frame (mesh orientation, not
+                         // flipped towards the camera)
+  cv::Mat colour;        // CV_8UC3 (BGR)
+};
+
+// Colour = albedo * (ambient + diffuse * max(0, n . l)), with n the interpolated normal turned
+// to face the camera (two-sided lighting). Albedo: bilinear texture look-up when `texture` is set
+// and the mesh has texcoords (OBJ convention: v = 0 is the bottom row, texcoords clamped to the
+// image), else `vertex_rgb` when it has one colour per vertex, else white.
+struct Shading {
+  Eigen::Vector3d light_direction_in_camera = Eigen::Vector3d(0, 0, -1);  // towards the light
+  double ambient = 0.3;
+  double diffuse = 0.7;
+  cv::Mat texture;                          // CV_8UC3 BGR; used with the mesh's texcoords
+  std::vector<Eigen::Vector3f> vertex_rgb;  // per-vertex colours in [0, 1] when no texture
+  cv::Vec3b background = cv::Vec3b(0, 0, 0);
+};
+
+class Rasterizer {
+ public:
+  // Rasterises `vertices_in_world` (one per mesh vertex) with the faces of `mesh`. Triangles
+  // behind the camera (any vertex with z <= near_mm) are skipped. Barycentrics are
+  // perspective-correct (camera-frame point = sum of weights times the vertices); depth is
+  // 1 / (screen-space interpolation of 1/z), the exact plane depth for an undistorted camera.
+  // `shading` may be null (defaults).
+  void Render(const Camera& camera, const Mesh& mesh,
+              const std::vector<Eigen::Vector3d>& vertices_in_world, const RasterOutputs& what,
+              const Shading* shading, RasterBuffers* out);
+
+  // Coverage only (the fast path used by the silhouette term). Triangles with a non-finite
+  // projected vertex (ProjectPoints marks points behind the camera with NaN) are skipped.
+  void RenderCoverage(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
+                      const std::vector<Eigen::Vector2d>& projected, cv::Mat* coverage);
+
+  double near_mm = kDefaultNearMm;
+
+ private:
+  std::vector<Eigen::Vector2d> projected_;
+  std::vector<double> depth_;
+  std::vector<Eigen::Vector3d> vertices_in_camera_;
+  std::vector<Eigen::Vector3d> normals_in_camera_;
+};
+
+// Projects world points with the camera (distortion included). Points with camera z <= near_mm
+// (behind the camera) get NaN pixels, which RenderCoverage and FindBoundaryVertices skip.
+void ProjectPoints(const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
+                   std::vector<Eigen::Vector2d>* pixels);
+// Also returns the camera depth (z, mm) of every point when `depth_mm` is not null.
+void ProjectPoints(const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
+                   double near_mm, std::vector<Eigen::Vector2d>* pixels,
+                   std::vector<double>* depth_mm);
+
+}  // namespace deepcap

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# End-to-end checks of the deepcap program: outputs of info/pose/build-graph on the real
+# characters and one-line errors with non-zero exits on bad input.
+# Usage: cli_test.sh BIN SHARED_DIR ASSIMP_MODELS
+set -u
+bin=$1 shared=$2 models=$3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0 passed=0 skipped=0
+
+check() {  # check NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
+}
+fails_with() {  # fails_with PATTERN CMD...: non-zero exit and a single stderr line matching PATTERN
+  local pattern=$1
+  shift
+  "$@" > /dev/null 2> "$tmp/err" && return 1
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q -E "$pattern" "$tmp/err"
+}
+json_value() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))$2)" "$1"; }
+
+ddc=$shared/data/ddc
+if [ -f "$ddc/ddc.character" ]; then
+  "$bin" info --character="$ddc/ddc.character" > "$tmp/info.json"
+  check "info vertices" [ "$(json_value "$tmp/info.json" "['vertices']")" = 5514 ]
+  check "info joints" [ "$(json_value "$tmp/info.json" "['joints']")" = 173 ]
+  check "info dofs" [ "$(json_value "$tmp/info.json" "['dofs']")" = 107 ]
+  check "info markers" [ "$(json_value "$tmp/info.json" "['markers']")" = 97 ]
+  check "info landmarks" [ "$(json_value "$tmp/info.json" "['landmarks']")" = 21 ]
+  "$bin" pose --character="$ddc/ddc.character" --motion="$ddc/skeletoolToGTPose/poseAngles.motion" \
+    --frames=0:30:10 --landmarks_out="$tmp/l.json" --markers_out="$tmp/m.json" \
+    --joints_out="$tmp/j.json" > /dev/null
+  check "pose frames" [ "$(json_value "$tmp/l.json" ".keys().__len__()")" = 3 ]
+  check "pose landmarks per frame" [ "$(json_value "$tmp/l.json" "['20'].__len__()")" = 21 ]
+  check "pose markers per frame" [ "$(json_value "$tmp/m.json" "['10'].__len__()")" = 97 ]
+  check "bad frames" fails_with "frames '0:5000'" "$bin" pose --character="$ddc/ddc.character" \
+    --motion="$ddc/skeletoolToGTPose/poseAngles.motion" --frames=0:5000 --joints_out="$tmp/x.json"
+  check "no half-written output" [ ! -e "$tmp/x.json" ]
+  check "motion with the wrong dof count" fails_with "ddc.skeleton|expected 107" "$bin" pose \
+    --character="$ddc/ddc.character" --motion="$ddc/ddc.skeleton"
+  "$bin" build-graph --character="$ddc/ddc.character" --graph_mesh="$ddc/ddc_graph.obj" \
+    --out="$tmp/ddc.graph.json" > "$tmp/graph.json"
+  check "graph nodes" [ "$(json_value "$tmp/graph.json" "['nodes']")" = 852 ]
+  check "graph unconnected" [ "$(json_value "$tmp/graph.json" "['unconnected_vertices']")" = 0 ]
+  python3 -c "import json; print(json.dumps({'format': 'deepcap deformation v1', 'nodes': 852,
+    'frames': {'10': {'T': [5.0] * 3 * 852}}}))" > "$tmp/deformation.json"
+  "$bin" pose --character="$ddc/ddc.character" --motion="$ddc/skeletoolToGTPose/poseAngles.motion" \
+    --frames=0,10 --graph="$tmp/ddc.graph.json" --deformation="$tmp/deformation.json" \
+    --mesh_out="$tmp/meshes" --meshes_out="$tmp/all.meshes" > /dev/null
+  check "mesh per frame" [ -f "$tmp/meshes/000000.obj" ] && [ -f "$tmp/meshes/000010.obj" ]
+  check "obj keeps uvs" [ "$(grep -c '^vt ' "$tmp/meshes/000010.obj")" = 5964 ]
+  check "meshes file" [ "$(grep -c . "$tmp/all.meshes")" = 3 ]
+  check "deformation needs graph" fails_with "--graph" "$bin" pose --character="$ddc/ddc.character" \
+    --motion="$ddc/ddc.motion" --deformation="$tmp/deformation.json" --mesh_out="$tmp/m2"
+else
+  echo "skipping DDC checks: $ddc not found"
+  skipped=$((skipped + 1))
+fi
+
+bcn=$models/X/BCN_Epileptic.X
+if [ -f "$bcn" ]; then
+  "$bin" info --character="$bcn" > "$tmp/bcn.json"
+  check "bcn skin bones" [ "$(json_value "$tmp/bcn.json" "['skin_bones']")" = 54 ]
+  check "bcn landmarks" [ "$(json_value "$tmp/bcn.json" "['landmarks']")" = 21 ]
+  "$bin" pose --character="$bcn" --motion="$bcn" --frames=0,50 --landmarks_out="$tmp/bl.json" > /dev/null
+  check "bcn pose" [ "$(json_value "$tmp/bl.json" "['50'].__len__()")" = 21 ]
+fi
+bvh=$models/BVH/01_01.bvh
+if [ -f "$bvh" ]; then
+  "$bin" pose --motion="$bvh" --frames=0:2752:1000 --joints_out="$tmp/cmu.json" > /dev/null
+  check "bvh pose" [ "$(json_value "$tmp/cmu.json" ".keys().__len__()")" = 3 ]
+fi
+
+check "missing character" fails_with "not found" "$bin" info --character="$tmp/none.character"
+printf 'skeletool character file v1.0\nbogus\n' > "$tmp/bad.character"
+check "bad character names file and line" fails_with "bad.character:2" "$bin" info --character="$tmp/bad.character"
+"$bin" frobnicate > /dev/null 2>&1 && { echo "FAILED: unknown command exits 0"; failures=$((failures + 1)); }
+
+echo "cli: $passed passed, $failures failed, $skipped skipped"
+[ "$failures" -eq 0 ]

@@ -1,0 +1,264 @@
+// Silhouette, keypoint-graph and ARAP functors and the frame energy, on the DDC character in the
+// synthetic 14-camera ring.
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+#include <thread>
+
+#include "io/character_io.h"
+#include "io/mesh_io.h"
+#include "io/skeletool_motion.h"
+#include "losses/arap_cost.h"
+#include "losses/frame_energy.h"
+#include "losses/keypoint_graph_cost.h"
+#include "losses/silhouette_cost.h"
+#include "render/rasterizer.h"
+#include "synthetic_rig.h"
+#include "test_data.h"
+
+namespace deepcap {
+namespace {
+
+class DeformationCostsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!std::filesystem::exists(testing::DdcPath("ddc.character"))) return;
+    character_ = new Character(LoadCharacter(testing::DdcPath("ddc.character")));
+    graph_ = new EmbeddedGraph(BuildEmbeddedGraphFromGraphMesh(
+        character_->mesh, ReadObj(testing::DdcPath("ddc_graph.obj")), character_->vertex_rigidity,
+        LandmarkRestPositions(*character_)));
+    const Motion motion = ReadSkeletoolMotion(testing::DdcPath("skeletoolToGTPose/poseAngles.motion"),
+                                              character_->skeleton.NumDofs());
+    pose_ = new Eigen::VectorXd(motion.frames[500]);
+    // Aim the ring at the posed body.
+    FrameState probe(*character_, graph_, Rig());
+    probe.dofs = *pose_;
+    probe.Update();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& v : probe.vertices_in_world()) centre += v;
+    centre /= probe.vertices_in_world().size();
+    rig_ = new Rig(testing::MakeRingRig(centre));
+  }
+  void SetUp() override {
+    if (!character_) GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
+  }
+
+  // Observations of the model at `truth` (masks, detections), with masks shifted by `shift_px`.
+  FrameObservations Observe(FrameState* truth, double shift_px = 0.0) const {
+    truth->Update();
+    FrameObservations observations;
+    Rasterizer rasterizer;
+    for (int c = 0; c < rig_->Size(); ++c) {
+      std::vector<Eigen::Vector2d> projected = truth->projected(c);
+      for (Eigen::Vector2d& p : projected) p.x() += shift_px;
+      cv::Mat coverage;
+      rasterizer.RenderCoverage(rig_->cameras[c], character_->mesh.faces, projected, &coverage);
+      observations.distance_fields.emplace_back(coverage);
+      std::vector<Eigen::Vector3d> keypoints;
+      for (const Eigen::Vector3d& l : truth->landmarks_in_world()) {
+        const Eigen::Vector2d p = rig_->cameras[c].Project(l);
+        keypoints.emplace_back(p.x() + shift_px, p.y(), 0.9);
+      }
+      observations.keypoints.push_back(keypoints);
+    }
+    return observations;
+  }
+
+  static void Randomize(std::mt19937* rng, double angle, double mm, FrameState* state) {
+    std::normal_distribution<double> n;
+    for (double& a : state->node_euler) a = angle * n(*rng);
+    for (double& t : state->node_translation) t = mm * n(*rng);
+  }
+
+  static Character* character_;
+  static EmbeddedGraph* graph_;
+  static Eigen::VectorXd* pose_;
+  static Rig* rig_;
+};
+
+Character* DeformationCostsTest::character_ = nullptr;
+EmbeddedGraph* DeformationCostsTest::graph_ = nullptr;
+Eigen::VectorXd* DeformationCostsTest::pose_ = nullptr;
+Rig* DeformationCostsTest::rig_ = nullptr;
+
+std::vector<const ceres::Manifold*> NoManifolds(const ceres::CostFunction& cost) {
+  return std::vector<const ceres::Manifold*>(cost.parameter_block_sizes().size(), nullptr);
+}
+
+TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
+  std::mt19937 rng(21);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  Randomize(&rng, 0.05, 8.0, &truth);
+  const FrameObservations observations = Observe(&truth, 6.0);
+  FrameState state(*character_, graph_, *rig_);
+  state.dofs = *pose_;
+  // GradientChecker differentiates with Ridders' method from 1% of the parameter: far enough to
+  // cross pixel cells of the piecewise-bilinear distance field. Start it well inside a cell.
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-6;
+  int checked = 0;
+  for (int point = 0; point < 20; ++point) {
+    Randomize(&rng, 0.05, 8.0, &state);
+    state.Update();
+    // A vertex on the boundary of some camera at this point.
+    std::uniform_int_distribution<int> camera(0, rig_->Size() - 1);
+    const std::vector<int>& boundary = state.boundary(camera(rng));
+    ASSERT_FALSE(boundary.empty());
+    const int vertex = boundary[std::uniform_int_distribution<int>(0, boundary.size() - 1)(rng)];
+    SilhouetteCost cost(state, observations, vertex, 2.0);
+    std::vector<const double*> parameters;
+    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
+      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
+      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
+    }
+    const std::vector<const ceres::Manifold*> manifolds = NoManifolds(cost);
+    ceres::GradientChecker checker(&cost, &manifolds, numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters.data(), 1e-4, &results))
+        << "vertex " << vertex << ": " << results.error_log;
+    double magnitude = 0;
+    for (int c = 0; c < rig_->Size(); ++c) magnitude += std::abs(results.residuals[c]);
+    checked += magnitude > 0;
+  }
+  EXPECT_GE(checked, 15);  // most probes have a non-zero pull
+}
+
+TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) {
+  std::mt19937 rng(22);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  const FrameObservations observations = Observe(&truth, 4.0);
+  FrameState state(*character_, graph_, *rig_);
+  state.dofs = *pose_;
+  state.Update();
+  ceres::NumericDiffOptions numeric;
+  for (int point = 0; point < 20; ++point) {
+    Randomize(&rng, 0.2, 20.0, &state);
+    const int m = point % character_->landmarks.Size();
+    const std::unique_ptr<ceres::CostFunction> kpg = MakeKeypointGraphCost(state, observations, m, 1.5, 0.5);
+    const int g = graph_->landmark_node[m];
+    const double* kpg_parameters[2] = {&state.node_euler[3 * g], &state.node_translation[3 * g]};
+    const std::vector<const ceres::Manifold*> manifolds = NoManifolds(*kpg);
+    ceres::GradientChecker kpg_checker(kpg.get(), &manifolds, numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(kpg_checker.Probe(kpg_parameters, 1e-6, &results)) << results.error_log;
+
+    const int e = std::uniform_int_distribution<int>(0, graph_->NumEdges() - 1)(rng);
+    const int k = graph_->edges[e][0], l = graph_->edges[e][1];
+    const std::unique_ptr<ceres::CostFunction> arap = MakeArapCost(*graph_, k, l);
+    const double* arap_parameters[3] = {&state.node_euler[3 * k], &state.node_translation[3 * k],
+                                        &state.node_translation[3 * l]};
+    const std::vector<const ceres::Manifold*> arap_manifolds = NoManifolds(*arap);
+    ceres::GradientChecker arap_checker(arap.get(), &arap_manifolds, numeric);
+    EXPECT_TRUE(arap_checker.Probe(arap_parameters, 1e-6, &results)) << results.error_log;
+  }
+}
+
+TEST_F(DeformationCostsTest, ArapIsZeroForARigidMotionOfAllNodes) {
+  const Eigen::Vector3d euler(0.2, -0.4, 0.6), t(30, 0, -12);
+  const Eigen::Matrix3d r = EulerZYXToRotationMatrix(euler.data());
+  for (int e = 0; e < 10; ++e) {
+    const int k = graph_->edges[e][0], l = graph_->edges[e][1];
+    const Eigen::Vector3d tk = t + r * graph_->node_position[k] - graph_->node_position[k];
+    const Eigen::Vector3d tl = t + r * graph_->node_position[l] - graph_->node_position[l];
+    const double* parameters[3] = {euler.data(), tk.data(), tl.data()};
+    double residual[3];
+    MakeArapCost(*graph_, k, l)->Evaluate(parameters, residual, nullptr);
+    EXPECT_LT(Eigen::Map<Eigen::Vector3d>(residual).norm(), 1e-9);
+  }
+}
+
+TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGradient) {
+  std::mt19937 rng(23);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  Randomize(&rng, 0.03, 5.0, &truth);
+  auto mean_pull = [&](const FrameObservations& observations) {
+    FrameState state(*character_, graph_, *rig_);
+    state.dofs = truth.dofs;
+    state.node_euler = truth.node_euler;
+    state.node_translation = truth.node_translation;
+    state.Update();
+    double total = 0;
+    int count = 0;
+    for (int c = 0; c < rig_->Size(); ++c) {
+      for (int i : state.boundary(c)) {
+        total += std::abs(observations.distance_fields[c].Value(state.projected(c)[i]));
+        ++count;
+      }
+    }
+    return total / count;
+  };
+  EXPECT_LT(mean_pull(Observe(&truth)), 1.0);       // px: the contour is within a pixel
+  EXPECT_GT(mean_pull(Observe(&truth, 10.0)), 5.0);  // a shifted mask pulls
+
+  // Cost decreases along the negative gradient (w.r.t. A and T) from a perturbed state.
+  const FrameObservations observations = Observe(&truth);
+  FrameEnergy energy(*character_, graph_, *rig_, observations, LossWeights(), kSilhouetteTerm);
+  energy.state().dofs = truth.dofs;
+  energy.state().node_euler = truth.node_euler;
+  energy.state().node_translation = truth.node_translation;
+  for (double& t : energy.state().node_translation) t += 6.0;
+  Eigen::VectorXd gradient;
+  const unsigned groups = kNodeEulerGroup | kNodeTranslationGroup;
+  const double cost = energy.Evaluate(groups, &gradient);
+  ASSERT_EQ(gradient.size(), 6 * graph_->NumNodes());
+  ASSERT_GT(gradient.norm(), 0.0);
+  const std::vector<double*> blocks = energy.Blocks(groups);
+  const double step = 1e-3 / gradient.cwiseAbs().maxCoeff();
+  for (size_t b = 0; b < blocks.size(); ++b)
+    for (int c = 0; c < 3; ++c) blocks[b][c] -= step * gradient[3 * b + c];
+  EXPECT_LT(energy.Evaluate(groups, nullptr), cost);
+}
+
+TEST_F(DeformationCostsTest, FrameEnergyGradientMatchesFiniteDifferencesAndBatchesInParallel) {
+  std::mt19937 rng(24);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  Randomize(&rng, 0.03, 5.0, &truth);
+  const FrameObservations observations = Observe(&truth, 3.0);
+  const unsigned terms = kKeypointGraphTerm | kArapTerm;  // smooth terms: exact finite differences
+  auto make = [&](std::vector<double> euler) {
+    auto energy = std::make_unique<FrameEnergy>(*character_, graph_, *rig_, observations, LossWeights(), terms);
+    energy->state().dofs = truth.dofs;
+    // Write into the state's storage: the problem's parameter blocks point at it.
+    std::copy(euler.begin(), euler.end(), energy->state().node_euler.begin());
+    return energy;
+  };
+  std::vector<double> euler(3 * graph_->NumNodes());
+  std::normal_distribution<double> n;
+  for (double& a : euler) a = 0.1 * n(rng);
+  auto energy = make(euler);
+  Eigen::VectorXd gradient;
+  const unsigned groups = kNodeEulerGroup | kNodeTranslationGroup;
+  energy->Evaluate(groups, &gradient);
+  const std::vector<double*> blocks = energy->Blocks(groups);
+  for (int probe = 0; probe < 10; ++probe) {
+    const int b = graph_->landmark_node[probe] + (probe % 2) * graph_->NumNodes();
+    const int c = probe % 3;
+    const double h = 1e-5, saved = blocks[b][c];
+    blocks[b][c] = saved + h;
+    const double plus = energy->Evaluate(groups, nullptr);
+    blocks[b][c] = saved - h;
+    const double minus = energy->Evaluate(groups, nullptr);
+    blocks[b][c] = saved;
+    EXPECT_NEAR(gradient[3 * b + c], (plus - minus) / (2 * h), 1e-5 * std::max(1.0, std::abs(gradient[3 * b + c])));
+  }
+  // Two frames evaluated on two threads give the sequential answers.
+  auto other = make(std::vector<double>(3 * graph_->NumNodes(), 0.02));
+  const double a_sequential = energy->Evaluate(groups, nullptr);
+  const double b_sequential = other->Evaluate(groups, nullptr);
+  double a_parallel = 0, b_parallel = 0;
+  std::thread ta([&] { a_parallel = energy->Evaluate(groups, nullptr); });
+  std::thread tb([&] { b_parallel = other->Evaluate(groups, nullptr); });
+  ta.join();
+  tb.join();
+  EXPECT_DOUBLE_EQ(a_parallel, a_sequential);
+  EXPECT_DOUBLE_EQ(b_parallel, b_sequential);
+}
+
+}  // namespace
+}  // namespace deepcap
