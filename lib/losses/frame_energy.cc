@@ -20,6 +20,11 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
   if ((terms & kDeformationTerms) && !graph) throw Error("frame energy: deformation terms need a graph");
   state_ = std::make_unique<FrameState>(character, graph, rig);
   state_->depth_aware_boundary = weights.depth_aware_boundary;
+  if (weights.data_to_model) {
+    if (static_cast<int>(observations.contours.size()) != rig.Size())
+      throw Error("frame energy: the data-to-model term needs the masks' contours for every camera");
+    state_->contours = &observations.contours;
+  }
   ceres::Problem::Options options;
   options.evaluation_callback = state_.get();
   options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -45,7 +50,7 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
         blocks.push_back(euler_block(graph->vertex_node[e]));
         blocks.push_back(node_translation_block(graph->vertex_node[e]));
       }
-      AddBlock(kSilhouetteTerm, new SilhouetteCost(*state_, observations, i, weights.silhouette),
+      AddBlock(kSilhouetteTerm, new SilhouetteCost(*state_, observations, i, weights.silhouette, weights.data_to_model_weight),
                nullptr, blocks);
     }
   }

@@ -45,6 +45,9 @@ struct LossWeights {
   double arap_soft_l1_scale_mm = 1.0;
   std::vector<double> landmark_weights;  // lambda_m; empty = all 1
   bool depth_aware_boundary = false;
+  // The original's data-to-model silhouette pull (needs FrameObservations::contours).
+  bool data_to_model = false;
+  double data_to_model_weight = 1.0;
 };
 
 class FrameEnergy {

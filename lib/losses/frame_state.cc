@@ -1,5 +1,7 @@
 #include "losses/frame_state.h"
 
+#include <algorithm>
+
 #include "model/kinematics.h"
 #include "render/boundary_vertices.h"
 
@@ -88,7 +90,72 @@ void FrameState::Update() {
     }
     boundary_flags_[c].assign(n, 0);
     for (int i : boundary_[c]) boundary_flags_[c][i] = 1;
+    if (contours) AssignContourPixels(c);
   }
+}
+
+const FrameState::ContourPull* FrameState::Pull(int camera, int vertex) const {
+  if (!contours || pulls_.empty()) return nullptr;
+  const ContourPull& pull = pulls_[camera][vertex];
+  return pull.count > 0 ? &pull : nullptr;
+}
+
+void FrameState::AssignContourPixels(int camera) {
+  pulls_.resize(rig_.Size());
+  std::vector<ContourPull>& pulls = pulls_[camera];
+  pulls.assign(character_.mesh.NumVertices(), ContourPull());
+  // Bucket the boundary vertices' projections in cells of the pull radius.
+  const double radius = data_to_model_radius_px;
+  const Camera& cam = rig_.cameras[camera];
+  const int cols = static_cast<int>(cam.width / radius) + 1, rows = static_cast<int>(cam.height / radius) + 1;
+  std::vector<std::vector<int>> cells(cols * rows);
+  auto cell_of = [&](const Eigen::Vector2d& p, int* cx, int* cy) {
+    *cx = std::clamp(static_cast<int>(p.x() / radius), 0, cols - 1);
+    *cy = std::clamp(static_cast<int>(p.y() / radius), 0, rows - 1);
+  };
+  for (int i : boundary_[camera]) {
+    int cx, cy;
+    cell_of(projected_[camera][i], &cx, &cy);
+    cells[cy * cols + cx].push_back(i);
+  }
+  for (const Eigen::Vector2d& p : (*contours)[camera]) {
+    int cx, cy, best = -1;
+    double best_d2 = radius * radius;
+    cell_of(p, &cx, &cy);
+    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, rows - 1); ++y) {
+      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, cols - 1); ++x) {
+        for (int i : cells[y * cols + x]) {
+          const double d2 = (projected_[camera][i] - p).squaredNorm();
+          if (d2 <= best_d2) best_d2 = d2, best = i;
+        }
+      }
+    }
+    if (best < 0) continue;
+    ContourPull& pull = pulls[best];
+    // Welford's update of the mean and the spread.
+    ++pull.count;
+    const Eigen::Vector2d delta = p - pull.mean;
+    pull.mean += delta / pull.count;
+    pull.spread += delta.dot(p - pull.mean);
+  }
+}
+
+}  // namespace deepcap
+
+namespace deepcap {
+
+std::vector<Eigen::Vector2d> MaskContourPixels(const cv::Mat& mask) {
+  std::vector<Eigen::Vector2d> contour;
+  for (int y = 0; y < mask.rows; ++y) {
+    const unsigned char* row = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!row[x]) continue;
+      const bool edge = x == 0 || y == 0 || x == mask.cols - 1 || y == mask.rows - 1 || !row[x - 1] ||
+                        !row[x + 1] || !mask.ptr<unsigned char>(y - 1)[x] || !mask.ptr<unsigned char>(y + 1)[x];
+      if (edge) contour.emplace_back(x, y);
+    }
+  }
+  return contour;
 }
 
 }  // namespace deepcap

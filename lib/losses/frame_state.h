@@ -34,6 +34,10 @@ class FrameState final : public ceres::EvaluationCallback {
   std::vector<double> node_translation;
 
   bool depth_aware_boundary = false;  // drop boundary vertices hidden by other surfaces
+  // Data-to-model silhouette term (the original's, not in the paper): each contour pixel of the
+  // mask pulls the closest boundary vertex within this radius (px); set `contours` first.
+  const std::vector<std::vector<Eigen::Vector2d>>* contours = nullptr;
+  double data_to_model_radius_px = 30.0;
   double depth_tolerance_mm = 20.0;
 
   // Re-evaluates the model at the current parameters.
@@ -62,6 +66,15 @@ class FrameState final : public ceres::EvaluationCallback {
   const Eigen::Matrix3d& node_rotation_derivative(int k, int c) const { return node_rotation_derivative_[3 * k + c]; }
   int evaluations() const { return evaluations_; }
 
+  // Contour pixels pulling vertex i in camera c: their count, mean and the spread
+  // sum ||p - mean||^2 (so sum_p ||p - x||^2 = count ||x - mean||^2 + spread).
+  struct ContourPull {
+    int count = 0;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    double spread = 0.0;
+  };
+  const ContourPull* Pull(int camera, int vertex) const;
+
  private:
   const Character& character_;
   const EmbeddedGraph* graph_;
@@ -79,6 +92,8 @@ class FrameState final : public ceres::EvaluationCallback {
   std::vector<std::vector<int>> boundary_;
   std::vector<std::vector<unsigned char>> boundary_flags_;
   std::vector<cv::Mat> coverage_;
+  std::vector<std::vector<ContourPull>> pulls_;  // [camera][vertex], when contours are set
+  void AssignContourPixels(int camera);
   Rasterizer rasterizer_;
   RasterBuffers buffers_;
   int evaluations_ = 0;

@@ -19,7 +19,9 @@ struct Scratch {
   std::vector<Eigen::Matrix<double, 2, 3>> projection_jacobians;  // scaled, [c M + m]
   Eigen::Matrix3Xd fk_columns;                                    // dFK_m / d dof per pattern entry
   Eigen::Matrix3Xd columns;               // dx_m / d dof = R_model * fk_columns
-  Eigen::MatrixX3d translation_jacobian;  // (dt / d dofs)^T, D x 3: three contiguous D-rows
+  Eigen::Matrix3Xd translation_jacobian;  // dt / d dofs, 3 x D
+  // dP_m / d dofs, 3M x D; row-major so that the products stream along the DOFs.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> landmark_jacobians;
 };
 
 Scratch& GetScratch() {
@@ -94,6 +96,28 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
       if (!(cancel_uniform && landmark_jacobian_.uniform_dofs()[dof])) kept_entries_.push_back(e);
     }
     kept_begin_.push_back(static_cast<int>(kept_entries_.size()));
+  }
+  if (block_mode) return;
+  // The DOFs that move a used landmark, as runs of consecutive DOFs; gaps of a few DOFs are
+  // merged (their derivatives are exactly zero, and one longer vector loop is cheaper).
+  std::vector<bool> moves(skeleton.NumDofs(), false);
+  for (int m = 0; m < num_landmarks; ++m) {
+    if (!alignment_.Uses(m)) continue;
+    for (int k = kept_begin_[m]; k < kept_begin_[m + 1]; ++k) {
+      moves[landmark_jacobian_.entries()[kept_entries_[k]].dof] = true;
+    }
+  }
+  constexpr int kMaxMergedGap = 4;
+  for (int d = 0; d < skeleton.NumDofs(); ++d) {
+    if (!moves[d]) continue;
+    if (!alignment_runs_.empty()) {
+      auto& [begin, size] = alignment_runs_.back();
+      if (d - (begin + size) <= kMaxMergedGap) {
+        size = d - begin + 1;
+        continue;
+      }
+    }
+    alignment_runs_.push_back({d, 1});
   }
 }
 
@@ -196,49 +220,76 @@ bool KeypointCost::Evaluate(double const* const* parameters, double* residuals,
   s.columns.noalias() = model_rotation * s.fk_columns;
   const auto& entries = landmark_jacobian_.entries();
 
-  if (!block_mode) {
-    // dt / d dof = sum_n G_n dx_n / d dof, stored as three rows of D (x, y, z).
-    s.translation_jacobian.setZero(num_dofs, 3);
-    for (int n = 0; n < num_landmarks; ++n) {
-      if (!alignment_.Uses(n)) continue;
-      const Eigen::Matrix3d& g = alignment_.TranslationJacobian(n);
-      for (int k = kept_begin_[n]; k < kept_begin_[n + 1]; ++k) {
-        const int e = kept_entries_[k];
-        s.translation_jacobian.row(entries[e].dof).noalias() += (g * s.columns.col(e)).transpose();
+  if (block_mode) {
+    // dP_m / d dof is sparse (10-25 DOFs): zero the rows, then scatter.
+    for (int c = 0; c < num_cameras; ++c) {
+      for (int m = 0; m < num_landmarks; ++m) {
+        const int i = c * num_landmarks + m;
+        double* row0 = jacobians[0] + (2 * i) * num_dofs;
+        double* row1 = row0 + num_dofs;
+        std::fill(row0, row1 + num_dofs, 0.0);
+        if (scales_[i] == 0.0) continue;
+        const Eigen::Matrix<double, 2, 3>& jp = s.projection_jacobians[i];
+        for (int k = kept_begin_[m]; k < kept_begin_[m + 1]; ++k) {
+          const int e = kept_entries_[k];
+          const Eigen::Vector3d dx = s.columns.col(e);
+          row0[entries[e].dof] = jp.row(0).dot(dx);
+          row1[entries[e].dof] = jp.row(1).dot(dx);
+        }
       }
     }
+    return true;
   }
 
+  // Global alignment: dP_m / d dof = dx_m / d dof + dt / d dof, dense over the DOFs that move any
+  // used landmark (alignment_runs_). dt / d dof = sum_n G_n dx_n / d dof.
+  s.translation_jacobian.setZero(3, num_dofs);
+  for (int n = 0; n < num_landmarks; ++n) {
+    if (!alignment_.Uses(n)) continue;
+    const Eigen::Matrix3d& g = alignment_.TranslationJacobian(n);
+    for (int k = kept_begin_[n]; k < kept_begin_[n + 1]; ++k) {
+      const int e = kept_entries_[k];
+      s.translation_jacobian.col(entries[e].dof).noalias() += g * s.columns.col(e);
+    }
+  }
+  s.landmark_jacobians.resize(3 * num_landmarks, num_dofs);
+  for (int m = 0; m < num_landmarks; ++m) {
+    if (!alignment_.Uses(m)) continue;  // no residual of m is active
+    auto jm = s.landmark_jacobians.middleRows<3>(3 * m);
+    for (const auto& [begin, size] : alignment_runs_) {
+      jm.middleCols(begin, size) = s.translation_jacobian.middleCols(begin, size);
+    }
+    for (int k = kept_begin_[m]; k < kept_begin_[m + 1]; ++k) {
+      const int e = kept_entries_[k];
+      jm.col(entries[e].dof) += s.columns.col(e);
+    }
+  }
   for (int c = 0; c < num_cameras; ++c) {
     for (int m = 0; m < num_landmarks; ++m) {
       const int i = c * num_landmarks + m;
       double* row0 = jacobians[0] + (2 * i) * num_dofs;
       double* row1 = row0 + num_dofs;
-      Eigen::Map<Eigen::RowVectorXd> r0(row0, num_dofs), r1(row1, num_dofs);
       if (scales_[i] == 0.0) {
-        r0.setZero();
-        r1.setZero();
+        std::fill(row0, row1 + num_dofs, 0.0);
         continue;
       }
       const Eigen::Matrix<double, 2, 3>& jp = s.projection_jacobians[i];
-      if (block_mode) {
-        r0.setZero();
-        r1.setZero();
-      } else {
-        // Every DOF that moves a used landmark moves t: whole rows, written in one pass.
-        const auto& tj = s.translation_jacobian;
-        r0 = jp(0, 0) * tj.col(0).transpose() + jp(0, 1) * tj.col(1).transpose() +
-             jp(0, 2) * tj.col(2).transpose();
-        r1 = jp(1, 0) * tj.col(0).transpose() + jp(1, 1) * tj.col(1).transpose() +
-             jp(1, 2) * tj.col(2).transpose();
+      const auto jm = s.landmark_jacobians.middleRows<3>(3 * m);
+      Eigen::Map<Eigen::RowVectorXd> r0(row0, num_dofs), r1(row1, num_dofs);
+      int end = 0;  // the runs are sorted: zero the gaps between them
+      for (const auto& [begin, size] : alignment_runs_) {
+        std::fill(row0 + end, row0 + begin, 0.0);
+        std::fill(row1 + end, row1 + begin, 0.0);
+        r0.segment(begin, size) = jp(0, 0) * jm.row(0).segment(begin, size) +
+                                  jp(0, 1) * jm.row(1).segment(begin, size) +
+                                  jp(0, 2) * jm.row(2).segment(begin, size);
+        r1.segment(begin, size) = jp(1, 0) * jm.row(0).segment(begin, size) +
+                                  jp(1, 1) * jm.row(1).segment(begin, size) +
+                                  jp(1, 2) * jm.row(2).segment(begin, size);
+        end = begin + size;
       }
-      for (int k = kept_begin_[m]; k < kept_begin_[m + 1]; ++k) {
-        const int e = kept_entries_[k];
-        const int d = entries[e].dof;
-        const Eigen::Vector3d dx = s.columns.col(e);
-        row0[d] += jp.row(0).dot(dx);
-        row1[d] += jp.row(1).dot(dx);
-      }
+      std::fill(row0 + end, row0 + num_dofs, 0.0);
+      std::fill(row1 + end, row1 + num_dofs, 0.0);
     }
   }
   return true;

@@ -17,6 +17,7 @@
 #include <ceres/cost_function.h>
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "layers/global_alignment.h"
@@ -79,6 +80,8 @@ class KeypointCost final : public ceres::CostFunction {
   // and its derivative is set to exactly zero instead of a rounding residue.
   std::vector<int> kept_entries_;
   std::vector<int> kept_begin_;
+  // kGlobalAlignment: (first DOF, count) runs covering the DOFs that move a used landmark.
+  std::vector<std::pair<int, int>> alignment_runs_;
 };
 
 }  // namespace deepcap

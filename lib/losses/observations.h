@@ -19,7 +19,13 @@ struct FrameObservations {
   std::vector<std::vector<Eigen::Vector3d>> keypoints;
   // One per camera when silhouettes are used (empty otherwise).
   std::vector<DistanceField> distance_fields;
+  // Per camera, the mask's contour pixels (foreground pixels with a background 4-neighbour), for
+  // the data-to-model silhouette term; empty when that term is off.
+  std::vector<std::vector<Eigen::Vector2d>> contours;
 };
+
+// Foreground pixels of `mask` (CV_8U, non-zero = foreground) with a background 4-neighbour.
+std::vector<Eigen::Vector2d> MaskContourPixels(const cv::Mat& mask);
 
 // The confidence the losses use: 0 below kMinKeypointConfidence.
 inline double EffectiveConfidence(double confidence) {

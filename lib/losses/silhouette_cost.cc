@@ -8,13 +8,18 @@
 namespace deepcap {
 
 SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations& observations,
-                               int vertex, double weight)
-    : state_(state), observations_(observations), vertex_(vertex), sqrt_weight_(std::sqrt(weight)) {
+                               int vertex, double weight, double data_to_model_weight)
+    : state_(state),
+      observations_(observations),
+      vertex_(vertex),
+      sqrt_weight_(std::sqrt(weight)),
+      sqrt_data_to_model_weight_(std::sqrt(data_to_model_weight)),
+      stride_(state.contours ? 4 : 1) {
   const EmbeddedGraph* graph = state.graph();
   if (!graph) throw Error("silhouette cost: needs an embedded graph");
   if (static_cast<int>(observations.distance_fields.size()) != state.rig().Size())
     throw Error("silhouette cost: expected one distance field per camera");
-  set_num_residuals(state.rig().Size());
+  set_num_residuals(stride_ * state.rig().Size());
   for (int e = graph->vertex_begin[vertex]; e < graph->vertex_begin[vertex + 1]; ++e) {
     mutable_parameter_block_sizes()->push_back(3);  // A_k
     mutable_parameter_block_sizes()->push_back(3);  // T_k
@@ -40,11 +45,12 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   const int cameras = state_.rig().Size();
   bool any_boundary = false;
   for (int c = 0; c < cameras; ++c) any_boundary |= state_.IsBoundary(c, vertex_);
+  const int rows = stride_ * cameras;
+  std::fill(residuals, residuals + rows, 0.0);
   if (!any_boundary) {  // the common case: nothing to pull
-    std::fill(residuals, residuals + cameras, 0.0);
     if (jacobians) {
       for (int b = 0; b < 2 * count; ++b)
-        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3 * cameras, 0.0);
+        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3 * rows, 0.0);
     }
     return true;
   }
@@ -60,17 +66,30 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   const Eigen::Matrix3d& skinning = state_.vertex_skinning_rotation(vertex_);
   const Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
 
-  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = Eigen::MatrixXd::Zero(cameras, 3);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = Eigen::MatrixXd::Zero(rows, 3);
   for (int c = 0; c < cameras; ++c) {
-    residuals[c] = 0.0;
     if (!state_.IsBoundary(c, vertex_)) continue;
+    const Camera& camera = state_.rig().cameras[c];
+    const Eigen::Vector2d pixel = camera.Project<double>(v);
+    const Eigen::Matrix<double, 2, 3> dpixel_dy =
+        jacobians ? Eigen::Matrix<double, 2, 3>(camera.ProjectJacobian(v) * skinning)
+                  : Eigen::Matrix<double, 2, 3>::Zero();
     const DistanceField& field = observations_.distance_fields[c];
     const double scale = sqrt_weight_ * DirectionalWeight(state_, field, c, vertex_);
-    if (scale == 0.0) continue;
-    const Camera& camera = state_.rig().cameras[c];
-    Eigen::Vector2d gradient;
-    residuals[c] = scale * field.ValueAndGradient(camera.Project<double>(v), &gradient);
-    if (jacobians) dr_dy.row(c) = scale * gradient.transpose() * camera.ProjectJacobian(v) * skinning;
+    if (scale != 0.0) {
+      Eigen::Vector2d gradient;
+      residuals[stride_ * c] = scale * field.ValueAndGradient(pixel, &gradient);
+      dr_dy.row(stride_ * c) = scale * gradient.transpose() * dpixel_dy;
+    }
+    if (const FrameState::ContourPull* pull = state_.Pull(c, vertex_)) {
+      const double s = sqrt_data_to_model_weight_ / state_.data_to_model_radius_px;
+      const double sn = s * std::sqrt(static_cast<double>(pull->count));
+      residuals[stride_ * c + 1] = sn * (pixel.x() - pull->mean.x());
+      residuals[stride_ * c + 2] = sn * (pixel.y() - pull->mean.y());
+      residuals[stride_ * c + 3] = s * std::sqrt(std::max(pull->spread, 0.0));
+      dr_dy.row(stride_ * c + 1) = sn * dpixel_dy.row(0);
+      dr_dy.row(stride_ * c + 2) = sn * dpixel_dy.row(1);
+    }
   }
   if (!jacobians) return true;
   Eigen::Matrix3d derivatives[3];
@@ -82,11 +101,11 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
       const Eigen::Vector3d local = rest - graph.node_position[k];
       Eigen::Matrix3d dy_da;
       for (int a = 0; a < 3; ++a) dy_da.col(a) = w * (derivatives[a] * local);
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e], cameras, 3) =
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e], rows, 3) =
           dr_dy * dy_da;
     }
     if (jacobians[2 * e + 1]) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1], cameras, 3) =
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1], rows, 3) =
           w * dr_dy;
     }
   }

@@ -6,6 +6,10 @@
 // inside the foreground whose 2D normal disagrees with the image's outward normal. A flipped
 // pull is not the gradient of any cost, which a trust-region solver needs, so such vertices get
 // rho = 0 (no pull) and all others rho = 1.
+// With the data-to-model option (FrameState::contours set), each camera has 3 more residuals:
+// the contour pixels p assigned to this vertex pull it with sum_p ||pi(V) - p||^2 / R^2
+// (R = 30 px), written exactly as sqrt(n) (pi(V) - mean) / R and a constant sqrt(spread) / R,
+// scaled by sqrt(data_to_model_weight). Residuals are camera-major: [c * stride + j].
 // Parameter blocks: A_k, T_k (3 each) for every node k of the vertex, in the graph's order.
 // The pose and the boundary sets come from the FrameState (the pose is fixed in the deformation
 // stage); the vertex itself is recomputed from the A_k, T_k passed in, so the cost is exact for
@@ -21,7 +25,7 @@ namespace deepcap {
 class SilhouetteCost final : public ceres::CostFunction {
  public:
   SilhouetteCost(const FrameState& state, const FrameObservations& observations, int vertex,
-                 double weight);
+                 double weight, double data_to_model_weight = 1.0);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -35,6 +39,8 @@ class SilhouetteCost final : public ceres::CostFunction {
   const FrameObservations& observations_;
   const int vertex_;
   const double sqrt_weight_;
+  const double sqrt_data_to_model_weight_;
+  const int stride_;  // residuals per camera: 1, or 4 with the data-to-model term
 };
 
 }  // namespace deepcap

@@ -9,8 +9,8 @@
 namespace deepcap {
 namespace {
 
-constexpr double kSubpixel = 256.0;                 // fixed point: 1/256 px
-constexpr double kMaxPixelCoordinate = 1 << 20;     // keeps every product below 2^60
+constexpr double kSubpixel = 256.0;              // fixed point: 1/256 px
+constexpr double kMaxPixelCoordinate = 1 << 20;  // keeps every product below 2^60
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // Exact x bound of one edge along the rows: f = floor(R(y) / d) with R(y + 1) = R(y) + q d + r,
@@ -35,8 +35,8 @@ struct EdgeWalk {
 // the right (`upper`); horizontal edges only limit the rows.
 struct Triangle {
   int64_t step_x[3], step_y[3], offset[3];
-  int64_t area2;  // = E_k at vertex k
-  int order[3];   // the face corner of each oriented vertex
+  int64_t area2;                       // = E_k at vertex k
+  int order[3];                        // the face corner of each oriented vertex
   int x_begin, x_end, y_begin, y_end;  // bounding box clipped to the image, half-open
   EdgeWalk lower[3], upper[3];         // lower: x >= -f; upper: x <= f
   int num_lower, num_upper;            // (1, 2), (2, 1) or, with a horizontal edge, (1, 1)
@@ -279,6 +279,7 @@ void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
   out->barycentrics.setTo(cv::Scalar::all(0));
 
   Triangle t;
+  int covered_x0 = width, covered_x1 = -1, covered_y0 = height, covered_y1 = -1;
   const int num_faces = mesh.NumFaces();
   for (int face = 0; face < num_faces; ++face) {
     const Eigen::Vector3i& f = mesh.faces[face];
@@ -292,6 +293,10 @@ void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
     for (int k = 0; k < 3; ++k) step[k] = static_cast<double>(t.step_x[k]) * inv_area * inv_z[k];
     ScanTriangle(t, [&](int y, int x0, int x1) {
       FillSpan(out->coverage.ptr<uchar>(y), x0, x1);
+      covered_y0 = std::min(covered_y0, y);
+      covered_y1 = std::max(covered_y1, y);
+      covered_x0 = std::min(covered_x0, x0);
+      covered_x1 = std::max(covered_x1, x1);
       double w[3];
       for (int k = 0; k < 3; ++k) {
         w[k] = static_cast<double>(t.step_y[k] * y + t.offset[k] + t.step_x[k] * x0) * inv_area *
@@ -302,7 +307,7 @@ void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
       cv::Vec3f* bary = out->barycentrics.ptr<cv::Vec3f>(y);
       for (int x = x0; x <= x1; ++x) {
         const double sum = w[0] + w[1] + w[2];  // 1 / z
-        if (sum * depth[x] > 1.0) {              // nearer (also against +inf)
+        if (sum * depth[x] > 1.0) {             // nearer (also against +inf)
           const double z = 1.0 / sum;
           depth[x] = static_cast<float>(z);
           ids[x] = face;
@@ -319,7 +324,8 @@ void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
   normals_in_camera_.assign(n, Eigen::Vector3d::Zero());
   for (const Eigen::Vector3i& f : mesh.faces) {
     const Eigen::Vector3d& a = vertices_in_camera_[f[0]];
-    const Eigen::Vector3d normal = (vertices_in_camera_[f[1]] - a).cross(vertices_in_camera_[f[2]] - a);
+    const Eigen::Vector3d normal =
+        (vertices_in_camera_[f[1]] - a).cross(vertices_in_camera_[f[2]] - a);
     for (int k = 0; k < 3; ++k) normals_in_camera_[f[k]] += normal;
   }
   for (Eigen::Vector3d& normal : normals_in_camera_) {
@@ -345,11 +351,11 @@ void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
   const double tex_cols = textured ? shade.texture.cols - 1.0 : 0.0;
   const double tex_rows = textured ? shade.texture.rows - 1.0 : 0.0;
 
-  // Deferred: shade only the visible surface.
-  for (int y = 0; y < height; ++y) {
+  // Deferred: shade only the visible surface, within the covered box.
+  for (int y = covered_y0; y <= covered_y1; ++y) {
     const int* ids = out->triangle_id.ptr<int>(y);
     const cv::Vec3f* bary = out->barycentrics.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < width; ++x) {
+    for (int x = covered_x0; x <= covered_x1; ++x) {
       const int face = ids[x];
       if (face < 0) continue;
       const Eigen::Vector3i& f = mesh.faces[face];
@@ -359,9 +365,9 @@ void Rasterizer::Render(const Camera& camera, const Mesh& mesh,
       const double norm = normal.norm();
       if (norm > 0) normal /= norm;
       if (what.normals) {
-        out->normals.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(normal[0]),
-                                                     static_cast<float>(normal[1]),
-                                                     static_cast<float>(normal[2]));
+        out->normals.at<cv::Vec3f>(y, x) =
+            cv::Vec3f(static_cast<float>(normal[0]), static_cast<float>(normal[1]),
+                      static_cast<float>(normal[2]));
       }
       if (!what.colour) continue;
       const Eigen::Vector3d point = b[0] * vertices_in_camera_[f[0]] +

@@ -21,9 +21,9 @@ namespace deepcap {
 constexpr double kDefaultNearMm = 1.0;
 
 struct RasterOutputs {
-  bool depth = true;         // depth, triangle id and barycentrics (needed by normals, colour)
-  bool normals = false;      // interpolated vertex normals, camera frame
-  bool colour = false;       // textured (or per-vertex coloured) Lambert-shaded image
+  bool depth = true;     // depth, triangle id and barycentrics (needed by normals, colour)
+  bool normals = false;  // interpolated vertex normals, camera frame
+  bool colour = false;   // textured (or per-vertex coloured) Lambert-shaded image
 };
 
 // Buffers not asked for by RasterOutputs are left untouched. Empty pixels hold: coverage 0,
@@ -62,8 +62,9 @@ class Rasterizer {
               const std::vector<Eigen::Vector3d>& vertices_in_world, const RasterOutputs& what,
               const Shading* shading, RasterBuffers* out);
 
-  // Coverage only (the fast path used by the silhouette term). Triangles with a non-finite
-  // projected vertex (ProjectPoints marks points behind the camera with NaN) are skipped.
+  // Coverage only (the fast path used by the silhouette term; same pixels as Render). Triangles
+  // with a non-finite projected vertex (ProjectPoints marks points behind the camera with NaN)
+  // are skipped. Face indices must be valid for `projected` (not checked: hot path).
   void RenderCoverage(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
                       const std::vector<Eigen::Vector2d>& projected, cv::Mat* coverage);
 

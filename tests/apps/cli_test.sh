@@ -17,7 +17,7 @@ fails_with() {  # fails_with PATTERN CMD...: non-zero exit and a single stderr l
   local pattern=$1
   shift
   "$@" > /dev/null 2> "$tmp/err" && return 1
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q -E "$pattern" "$tmp/err"
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q -E -e "$pattern" "$tmp/err"
 }
 json_value() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))$2)" "$1"; }
 

@@ -126,6 +126,65 @@ TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
   EXPECT_GE(checked, 15);  // most probes have a non-zero pull
 }
 
+TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
+  std::mt19937 rng(25);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  FrameObservations observations = Observe(&truth, 8.0);
+  Rasterizer rasterizer;
+  for (int c = 0; c < rig_->Size(); ++c) {
+    std::vector<Eigen::Vector2d> projected = truth.projected(c);
+    for (Eigen::Vector2d& p : projected) p.x() += 8.0;
+    cv::Mat coverage;
+    rasterizer.RenderCoverage(rig_->cameras[c], character_->mesh.faces, projected, &coverage);
+    observations.contours.push_back(MaskContourPixels(coverage));
+  }
+  FrameState state(*character_, graph_, *rig_);
+  state.dofs = *pose_;
+  state.contours = &observations.contours;
+  Randomize(&rng, 0.02, 3.0, &state);
+  state.Update();
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-6;
+  const int c = 3;
+  int probes = 0;
+  for (int vertex : state.boundary(c)) {
+    const FrameState::ContourPull* pull = state.Pull(c, vertex);
+    if (!pull || probes >= 5) continue;
+    ++probes;
+    // Brute force: the contour pixels whose nearest boundary vertex (within 30 px) is this one.
+    double expected = 0;
+    for (const Eigen::Vector2d& p : observations.contours[c]) {
+      int best = -1;
+      double best_d2 = 900.0;
+      for (int i : state.boundary(c)) {
+        const double d2 = (state.projected(c)[i] - p).squaredNorm();
+        if (d2 <= best_d2) best_d2 = d2, best = i;
+      }
+      if (best == vertex) expected += (state.projected(c)[vertex] - p).squaredNorm() / 900.0;
+    }
+    SilhouetteCost cost(state, observations, vertex, 1.0, 2.0);
+    std::vector<const double*> parameters;
+    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
+      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
+      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
+    }
+    std::vector<double> residuals(cost.num_residuals());
+    cost.Evaluate(parameters.data(), residuals.data(), nullptr);
+    const double pull_cost = residuals[4 * c + 1] * residuals[4 * c + 1] +
+                             residuals[4 * c + 2] * residuals[4 * c + 2] +
+                             residuals[4 * c + 3] * residuals[4 * c + 3];
+    EXPECT_NEAR(pull_cost, 2.0 * expected, 1e-6 * std::max(1.0, expected));
+    // The pull's Jacobian has entries near 1e-6 where the small-step numeric derivative is at
+    // its noise floor (absolute errors ~1e-10), hence 1e-3 rather than 1e-4 here.
+    const std::vector<const ceres::Manifold*> manifolds = NoManifolds(cost);
+    ceres::GradientChecker checker(&cost, &manifolds, numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters.data(), 1e-3, &results)) << results.error_log;
+  }
+  EXPECT_EQ(probes, 5);
+}
+
 TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) {
   std::mt19937 rng(22);
   FrameState truth(*character_, graph_, *rig_);

@@ -4,15 +4,41 @@
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <iomanip>
 #include <memory>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "core/error.h"
 #include "io/character_io.h"
 #include "losses/keypoint_scene.h"
 #include "test_data.h"
+
+#ifdef __GLIBC__
+// Counts heap allocations (operator new and Eigen both end in malloc) while enabled, to check
+// that Evaluate does not allocate once its thread's scratch is warm.
+namespace {
+std::atomic<bool> count_allocations{false};
+std::atomic<long> allocations{0};
+}  // namespace
+extern "C" void* __libc_malloc(size_t size);
+extern "C" void* __libc_calloc(size_t count, size_t size);
+extern "C" void* __libc_realloc(void* pointer, size_t size);
+extern "C" void* malloc(size_t size) {
+  if (count_allocations.load(std::memory_order_relaxed)) ++allocations;
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(size_t count, size_t size) {
+  if (count_allocations.load(std::memory_order_relaxed)) ++allocations;
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, size_t size) {
+  if (count_allocations.load(std::memory_order_relaxed)) ++allocations;
+  return __libc_realloc(pointer, size);
+}
+#endif
 
 namespace deepcap {
 namespace {
@@ -278,6 +304,68 @@ TEST_F(KeypointCostTest, MvblSolveRecoversThePose) {
   cost->LandmarksInWorld(parameters, &landmarks);
   const std::vector<Eigen::Vector3d> expected = PosedLandmarks(*character_, truth);
   for (size_t m = 0; m < landmarks.size(); ++m) EXPECT_LT((landmarks[m] - expected[m]).norm(), 0.1);
+}
+
+TEST_F(KeypointCostTest, EvaluateDoesNotAllocateOnceWarm) {
+#ifndef __GLIBC__
+  GTEST_SKIP() << "allocation counting needs glibc";
+#else
+  std::mt19937 rng(37);
+  const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
+  const FrameObservations observations =
+      Detect(*rig_, PosedLandmarks(*character_, truth), 2.0, 0.2, &rng);
+  for (KeypointTranslation mode :
+       {KeypointTranslation::kTranslationBlock, KeypointTranslation::kGlobalAlignment}) {
+    const auto cost = MakeCost(observations, mode);
+    const Eigen::Vector3d t(1, 2, 3);
+    const double* parameters[2] = {truth.data(), t.data()};
+    std::vector<double> residuals(cost->num_residuals());
+    std::vector<double> jacobian_dofs(cost->num_residuals() * truth.size());
+    std::vector<double> jacobian_t(cost->num_residuals() * 3);
+    double* jacobians[2] = {jacobian_dofs.data(), jacobian_t.data()};
+    ASSERT_TRUE(cost->Evaluate(parameters, residuals.data(), jacobians));  // warms the scratch
+    allocations = 0;
+    count_allocations = true;
+    const bool ok = cost->Evaluate(parameters, residuals.data(), jacobians) &&
+                    cost->Evaluate(parameters, residuals.data(), nullptr);
+    count_allocations = false;
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(allocations.load(), 0);
+  }
+#endif
+}
+
+TEST_F(KeypointCostTest, ConcurrentEvaluationsAgree) {
+  std::mt19937 rng(41);
+  const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
+  const FrameObservations observations =
+      Detect(*rig_, PosedLandmarks(*character_, truth), 2.0, 0.2, &rng);
+  const auto cost = MakeCost(observations, KeypointTranslation::kGlobalAlignment);
+  std::vector<Eigen::VectorXd> poses;
+  for (int k = 0; k < 4; ++k) poses.push_back(RandomPose(*character_, 0.3, &rng));
+  // Sequential reference values and Jacobians.
+  std::vector<Eigen::VectorXd> expected(poses.size());
+  std::vector<std::vector<Eigen::MatrixXd>> expected_jacobians(poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    ASSERT_TRUE(
+        Evaluate(*cost, poses[k], Eigen::Vector3d::Zero(), &expected[k], &expected_jacobians[k]));
+  }
+  std::vector<std::thread> threads;
+  std::atomic<int> mismatches{0};
+  for (size_t k = 0; k < poses.size(); ++k) {
+    threads.emplace_back([&, k] {
+      for (int repeat = 0; repeat < 20; ++repeat) {
+        Eigen::VectorXd r;
+        std::vector<Eigen::MatrixXd> j;
+        if (!Evaluate(*cost, poses[k], Eigen::Vector3d::Zero(), &r, &j) || r != expected[k] ||
+            j[0] != expected_jacobians[k][0]) {
+          ++mismatches;
+        }
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(mismatches.load(), 0);
 }
 
 TEST_F(KeypointCostTest, LandmarkBehindACameraFailsTheEvaluation) {

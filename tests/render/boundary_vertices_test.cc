@@ -15,20 +15,20 @@
 namespace deepcap {
 namespace {
 
+using testing::DdcPath;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::DdcPath;
 
 TEST(BoundaryVerticesTest, WindowRuleOnHandMadeCoverage) {
   cv::Mat coverage = cv::Mat::zeros(20, 20, CV_8U);
   coverage(cv::Rect(5, 5, 10, 10)).setTo(255);  // pixels 5..14
   const std::vector<Eigen::Vector2d> projected = {
-      {10, 10},    // 0: interior
-      {5.2, 10},   // 1: rounds to column 5, its window reaches uncovered column 4
-      {6.4, 6.4},  // 2: rounds to (6, 6): window 5..7 all covered
-      {14.6, 10},  // 3: rounds to column 15 (uncovered)
-      {2, 2},      // 4: far outside the body: all uncovered, a boundary vertex by the rule
-      {-3, 10},    // 5: outside the image
+      {10, 10},           // 0: interior
+      {5.2, 10},          // 1: rounds to column 5, its window reaches uncovered column 4
+      {6.4, 6.4},         // 2: rounds to (6, 6): window 5..7 all covered
+      {14.6, 10},         // 3: rounds to column 15 (uncovered)
+      {2, 2},             // 4: far outside the body: all uncovered, a boundary vertex by the rule
+      {-3, 10},           // 5: outside the image
       {std::nan(""), 3},  // 6: behind the camera
       {19.2, 0.3}};       // 7: image corner, window clipped to the image, all uncovered
   std::vector<int> boundary;

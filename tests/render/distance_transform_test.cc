@@ -34,8 +34,8 @@ TEST(DistanceFieldTest, HandComputedValuesOnASquare) {
   ASSERT_EQ(field.width(), 20);
   ASSERT_EQ(field.height(), 20);
   const cv::Mat& d = field.distance();
-  EXPECT_FLOAT_EQ(d.at<float>(10, 10), -4.5f);  // 5 px to background column 15
-  EXPECT_FLOAT_EQ(d.at<float>(10, 2), 2.5f);    // 3 px to foreground column 5
+  EXPECT_FLOAT_EQ(d.at<float>(10, 10), -4.5f);                  // 5 px to background column 15
+  EXPECT_FLOAT_EQ(d.at<float>(10, 2), 2.5f);                    // 3 px to foreground column 5
   EXPECT_NEAR(d.at<float>(2, 2), std::sqrt(18.0) - 0.5, 1e-4);  // to the corner pixel (5, 5)
   EXPECT_FLOAT_EQ(d.at<float>(5, 5), -0.5f);
   EXPECT_FLOAT_EQ(d.at<float>(5, 4), 0.5f);

@@ -40,11 +40,11 @@ double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 }
 
 struct CoverageComparison {
-  int covered = 0;            // pixels the rasteriser covers
-  int contour = 0;            // of those, pixels with an uncovered 4-neighbour
-  int disagreements = 0;      // pixels where the rasteriser and the reference differ
-  int only_reference = 0;     // disagreements covered by the reference only
-  int beyond_half_pixel = 0;  // disagreements farther than 0.5 px from every edge
+  int covered = 0;                 // pixels the rasteriser covers
+  int contour = 0;                 // of those, pixels with an uncovered 4-neighbour
+  int disagreements = 0;           // pixels where the rasteriser and the reference differ
+  int only_reference = 0;          // disagreements covered by the reference only
+  int beyond_half_pixel = 0;       // disagreements farther than 0.5 px from every edge
   double worst_edge_distance = 0;  // largest distance of a disagreeing pixel centre to an edge
 };
 
@@ -122,10 +122,9 @@ CoverageComparison CompareCoverage(const Camera& camera, const std::vector<Eigen
 }
 
 void Print(const std::string& what, const CoverageComparison& r) {
-  std::cout << what << ": covered " << r.covered << " (contour " << r.contour
-            << "), disagreements " << r.disagreements << " (reference only " << r.only_reference
-            << ", beyond 0.5 px " << r.beyond_half_pixel << "), worst edge distance "
-            << r.worst_edge_distance << " px\n";
+  std::cout << what << ": covered " << r.covered << " (contour " << r.contour << "), disagreements "
+            << r.disagreements << " (reference only " << r.only_reference << ", beyond 0.5 px "
+            << r.beyond_half_pixel << "), worst edge distance " << r.worst_edge_distance << " px\n";
 }
 
 // fillConvexPoly: the rasteriser's pixels are a subset; the extra ones are a thin ring along the
@@ -158,13 +157,13 @@ TEST(RasterizerTest, CoverageAgreesWithReferencesOnRandomTriangles) {
     for (int k = 0; k < 3; ++k) projected.push_back(c + r * Eigen::Vector2d(unit(rng), unit(rng)));
     faces.emplace_back(base, base + 1, base + 2);
   }
-  const CoverageComparison fill = CompareCoverage(
-      camera, faces, projected, FillConvexPolyCoverage(camera, faces, projected));
+  const CoverageComparison fill =
+      CompareCoverage(camera, faces, projected, FillConvexPolyCoverage(camera, faces, projected));
   Print("random, fillConvexPoly", fill);
   EXPECT_GT(fill.covered, 20000);
   ExpectFillConvexPolyAgreement(fill);
-  const CoverageComparison exact = CompareCoverage(
-      camera, faces, projected, CentreSampledCoverage(camera, faces, projected));
+  const CoverageComparison exact =
+      CompareCoverage(camera, faces, projected, CentreSampledCoverage(camera, faces, projected));
   Print("random, centre sampled", exact);
   ExpectCentreSampledAgreement(exact);
 }
@@ -294,8 +293,8 @@ TEST(RasterizerTest, BarycentricsReproduceThePixel) {
       if (buffers.triangle_id.at<int>(y, x) < 0) continue;
       const cv::Vec3f b = buffers.barycentrics.at<cv::Vec3f>(y, x);
       EXPECT_NEAR(b[0] + b[1] + b[2], 1.0, 1e-5);
-      const Eigen::Vector3d point = b[0] * mesh.vertices[0] + b[1] * mesh.vertices[1] +
-                                    b[2] * mesh.vertices[2];
+      const Eigen::Vector3d point =
+          b[0] * mesh.vertices[0] + b[1] * mesh.vertices[1] + b[2] * mesh.vertices[2];
       worst = std::max(worst, (camera.Project(point) - Eigen::Vector2d(x, y)).norm());
       EXPECT_NEAR(point[2], buffers.depth.at<float>(y, x), 1e-2);
       ++checked;
@@ -338,10 +337,10 @@ struct TexturedQuad {
     mesh.texcoords = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     mesh.face_texcoords = mesh.faces;
     shading.texture.create(64, 64, CV_8UC3);
-    shading.texture(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar(0, 0, 255));      // top-left red
-    shading.texture(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0, 255, 0));     // top-right green
-    shading.texture(cv::Rect(0, 32, 32, 32)).setTo(cv::Scalar(255, 0, 0));     // bottom-left blue
-    shading.texture(cv::Rect(32, 32, 32, 32)).setTo(cv::Scalar(200, 100, 50)); // bottom-right
+    shading.texture(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar(0, 0, 255));       // top-left red
+    shading.texture(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0, 255, 0));      // top-right green
+    shading.texture(cv::Rect(0, 32, 32, 32)).setTo(cv::Scalar(255, 0, 0));      // bottom-left blue
+    shading.texture(cv::Rect(32, 32, 32, 32)).setTo(cv::Scalar(200, 100, 50));  // bottom-right
     shading.background = cv::Vec3b(7, 8, 9);
   }
 };
@@ -366,7 +365,8 @@ TEST(RasterizerTest, TexturedQuadShowsTheTexture) {
   for (int y = 20; y < 80; ++y) {
     for (int x = 20; x < 80; ++x) {
       if (std::abs(x - 49.5) < 2 || std::abs(y - 49.5) < 2) continue;
-      const cv::Vec3b expected = quad.shading.texture.at<cv::Vec3b>(y < 50 ? 0 : 63, x < 50 ? 0 : 63);
+      const cv::Vec3b expected =
+          quad.shading.texture.at<cv::Vec3b>(y < 50 ? 0 : 63, x < 50 ? 0 : 63);
       exact += buffers.colour.at<cv::Vec3b>(y, x) == expected;
     }
   }
