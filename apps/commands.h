@@ -7,6 +7,8 @@
 
 #include <gflags/gflags.h>
 
+#include "core/error.h"
+
 #include "io/character_io.h"
 #include "model/character.h"
 #include "model/motion.h"
@@ -20,6 +22,7 @@ namespace deepcap {
 int RunInfo();
 int RunPose();
 int RunBuildGraph();
+int RunSynth();
 
 // The character named by --character (with --landmarks and --marker_convention).
 Character LoadCharacterFromFlags();

@@ -26,6 +26,8 @@ const Command kCommands[] = {
     {"info", RunInfo, "print a character's statistics as JSON (--character)"},
     {"pose", RunPose,
      "pose a character or BVH skeleton through a motion; write joints, markers, landmarks, meshes"},
+    {"synth", RunSynth,
+     "render a synthetic multi-view studio sequence from a recipe (datasets/*.json)"},
     {"build-graph", RunBuildGraph,
      "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},
 };

@@ -1,4 +1,4 @@
-# Layers in dependency order: core <- model <- io <- layers <- render <- losses (DESIGN.md 1).
+# Layers in dependency order: core <- model <- io <- layers <- render <- {losses, synth}
 # Each layer only links the layers before it.
 function(deepcap_layer name)
   cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
@@ -22,5 +22,6 @@ deepcap_layer(io DEPS deepcap_model assimp::assimp nlohmann_json::nlohmann_json
 deepcap_layer(layers DEPS deepcap_io Ceres::ceres)
 deepcap_layer(render DEPS deepcap_layers opencv_core opencv_imgproc opencv_imgcodecs)
 deepcap_layer(losses DEPS deepcap_render Ceres::ceres)
+deepcap_layer(synth DEPS deepcap_render)
 # Lets readers find the project's own data (default landmark files) from any working directory.
 target_compile_definitions(deepcap_io PRIVATE DEEPCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

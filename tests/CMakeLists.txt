@@ -23,6 +23,7 @@ deepcap_layer_tests(io io opencv_calib3d)
 deepcap_layer_tests(layers layers Ceres::ceres)
 deepcap_layer_tests(render render opencv_imgproc)
 deepcap_layer_tests(losses losses Ceres::ceres)
+deepcap_layer_tests(synth synth)
 
 add_subdirectory(benchmarks)
 

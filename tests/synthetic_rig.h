@@ -7,28 +7,16 @@
 #include <string>
 
 #include "model/camera.h"
+#include "model/studio_rig.h"
 
 namespace deepcap::testing {
 
 // Camera at `centre` looking at `target`, image y pointing along -up.
 inline Camera LookAtCamera(const Eigen::Vector3d& centre, const Eigen::Vector3d& target,
                            const Eigen::Vector3d& up) {
-  Camera camera;
-  camera.width = 1285;
-  camera.height = 940;
-  camera.fx = 1500;
-  camera.fy = 1497;
-  camera.cx = 642.3;
-  camera.cy = 469.6;
+  Camera camera = deepcap::LookAtCamera(centre, target, up, 1285, 940, 1500, 1497, 642.3, 469.6);
   camera.k1 = -0.08;
   camera.k2 = 0.02;
-  const Eigen::Vector3d z = (target - centre).normalized();
-  const Eigen::Vector3d y = (z * z.dot(up) - up).normalized();
-  const Eigen::Vector3d x = y.cross(z);
-  camera.cam_from_world.rotation.row(0) = x.transpose();
-  camera.cam_from_world.rotation.row(1) = y.transpose();
-  camera.cam_from_world.rotation.row(2) = z.transpose();
-  camera.cam_from_world.translation = -(camera.cam_from_world.rotation * centre);
   return camera;
 }
 

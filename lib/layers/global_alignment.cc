@@ -61,7 +61,8 @@ GlobalAlignment GlobalAlignment::FromDetections(
     const Eigen::Vector3d origin = camera.CenterInWorld();
     for (int m = 0; m < num_landmarks; ++m) {
       const Eigen::Vector3d& k = keypoints[c][m];
-      const double sigma = k[2] < min_confidence ? 0.0 : k[2];
+      // Below the threshold, or not finite: missing.
+      const double sigma = !k.allFinite() || k[2] < min_confidence ? 0.0 : k[2];
       if (sigma == 0.0) continue;
       AlignmentRay ray;
       ray.landmark = m;

@@ -38,7 +38,8 @@ class GlobalAlignment {
   GlobalAlignment(int num_landmarks, const std::vector<AlignmentRay>& rays);
 
   // Rays through the detections keypoints[c][m] = (x px, y px, confidence) of every camera of the
-  // rig; a confidence below min_confidence counts as 0 (the paper's 0.4).
+  // rig; a confidence below min_confidence (the paper's 0.4) or a non-finite detection counts as
+  // missing.
   static GlobalAlignment FromDetections(const Rig& rig,
                                         const std::vector<std::vector<Eigen::Vector3d>>& keypoints,
                                         int num_landmarks, double min_confidence);

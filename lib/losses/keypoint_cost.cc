@@ -29,23 +29,6 @@ Scratch& GetScratch() {
   return scratch;
 }
 
-// d pixel / d point_in_world (2 x 3) for a point in camera coordinates p = R X + t.
-Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Camera& camera, const Eigen::Vector3d& p) {
-  const double inv_z = 1.0 / p[2];
-  const double x = p[0] * inv_z, y = p[1] * inv_z;
-  const double r2 = x * x + y * y;
-  const double d = 1.0 + camera.k1 * r2 + camera.k2 * r2 * r2;
-  const double dd = camera.k1 + 2.0 * camera.k2 * r2;  // d d / d r2
-  // d (x d, y d) / d (x, y)
-  Eigen::Matrix2d distortion;
-  distortion << d + 2.0 * x * x * dd, 2.0 * x * y * dd, 2.0 * x * y * dd, d + 2.0 * y * y * dd;
-  Eigen::Matrix2d intrinsics;
-  intrinsics << camera.fx, camera.skew, 0.0, camera.fy;
-  Eigen::Matrix<double, 2, 3> normalise;
-  normalise << inv_z, 0.0, -x * inv_z, 0.0, inv_z, -y * inv_z;
-  return intrinsics * distortion * normalise * camera.cam_from_world.rotation;
-}
-
 }  // namespace
 
 KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmarks, const Rig& rig,
@@ -73,7 +56,8 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
     for (int m = 0; m < num_landmarks; ++m) {
       const Eigen::Vector3d& k = observations.keypoints[c][m];
       detections_[c * num_landmarks + m] = k.head<2>();
-      sigma_[c * num_landmarks + m] = EffectiveConfidence(k[2]);
+      // A non-finite detection counts as missing (the global alignment skips it too).
+      sigma_[c * num_landmarks + m] = k.allFinite() ? EffectiveConfidence(k[2]) : 0.0;
     }
   }
   lambda_.assign(num_landmarks, 1.0);
@@ -197,7 +181,7 @@ bool KeypointCost::Evaluate(double const* const* parameters, double* residuals,
       const Eigen::Vector2d pixel = camera.ProjectFromCamera(p);
       r[0] = scale * (pixel[0] - detections_[i][0]);
       r[1] = scale * (pixel[1] - detections_[i][1]);
-      if (any_jacobian) s.projection_jacobians[i] = scale * ProjectionJacobian(camera, p);
+      if (any_jacobian) s.projection_jacobians[i] = scale * camera.ProjectJacobian(s.landmarks[m]);
     }
   }
 

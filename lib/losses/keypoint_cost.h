@@ -3,7 +3,8 @@
 // with P_m = world_from_model * FK_m(dofs) + t. Residuals, camera-major: for camera c and
 // landmark m, residuals 2(c M + m) + {0, 1} = sqrt(weight lambda_m sigma_cm) (pi_c(P_m) - p_cm),
 // so the cost Ceres reports (half the squared norm) is weight / 2 * L_kp. sigma_cm is
-// EffectiveConfidence (0 below 0.4); residuals with sigma = 0 are zero, and so are their rows.
+// EffectiveConfidence (0 below 0.4; 0 for a non-finite detection); residuals with sigma = 0 are
+// zero, and so are their Jacobian rows.
 // Parameter blocks: [dofs (D)] and, with KeypointTranslation::kTranslationBlock, [t (3), mm].
 // With kGlobalAlignment, t is the closed form of layers/global_alignment.h computed from the
 // current landmarks, and its derivative flows into the DOF Jacobian (the root translation DOFs

@@ -48,8 +48,7 @@ std::unique_ptr<Motion> DdcDeformationTest::motion_;
 TEST_F(DdcDeformationTest, RestPoseWithoutDeformationIsTheTemplate) {
   const DeformationLayer layer(*character_, *graph_);
   DeformationOutput<double> out;
-  layer.Evaluate(Pose(character_->rest_dofs), nullptr, nullptr, nullptr,
-                 false, &out);
+  layer.Evaluate(Pose(character_->rest_dofs), nullptr, nullptr, nullptr, false, &out);
   for (int i = 0; i < layer.NumVertices(); ++i)
     ASSERT_LT((out.vertices[i] - character_->mesh.vertices[i]).norm(), 1e-8) << i;
   for (int m = 0; m < character_->landmarks.Size(); ++m)
@@ -147,7 +146,8 @@ TEST_F(DdcDeformationTest, JetDerivativesMatchFiniteDifferences) {
     for (double& v : a) v = 0.05 * noise(rng);
     for (double& v : t) v = 5.0 * noise(rng);
     // Seeds: two DOFs, two A entries and two T entries of one node.
-    std::uniform_int_distribution<int> pick_dof(6, character_->skeleton.NumDofs() - 1), pick_node(0, K - 1);
+    std::uniform_int_distribution<int> pick_dof(6, character_->skeleton.NumDofs() - 1),
+        pick_node(0, K - 1);
     const int d0 = pick_dof(rng), d1 = 3 /* root rotation */, node = pick_node(rng);
     const int params[6] = {d0, d1, 3 * node, 3 * node + 2, 3 * node + 1, 3 * node + 2};
     std::vector<Jet> jdofs(dofs.data(), dofs.data() + dofs.size()), ja(a.begin(), a.end()),
@@ -161,8 +161,7 @@ TEST_F(DdcDeformationTest, JetDerivativesMatchFiniteDifferences) {
     std::vector<RigidTransform<Jet>> pose;
     ComputeWorldFromJoint(character_->skeleton, jdofs.data(), &pose);
     DeformationOutput<Jet> jet_out;
-    layer.Evaluate(pose, ja.data(), jt.data(), nullptr,
-                   false, &jet_out);
+    layer.Evaluate(pose, ja.data(), jt.data(), nullptr, false, &jet_out);
     // Vertices the node moves, plus a few landmarks.
     std::vector<int> vertices;
     for (int i = 0; i < layer.NumVertices() && vertices.size() < 20; ++i) {
@@ -175,9 +174,12 @@ TEST_F(DdcDeformationTest, JetDerivativesMatchFiniteDifferences) {
       auto evaluate = [&](double delta) {
         Eigen::VectorXd d = dofs;
         std::vector<double> aa = a, tt = t;
-        if (k < 2) d[params[k]] += delta;
-        else if (k < 4) aa[params[k]] += delta;
-        else tt[params[k]] += delta;
+        if (k < 2)
+          d[params[k]] += delta;
+        else if (k < 4)
+          aa[params[k]] += delta;
+        else
+          tt[params[k]] += delta;
         DeformationOutput<double> out;
         layer.Evaluate(Pose(d), aa.data(), tt.data(), nullptr, false, &out);
         return out;

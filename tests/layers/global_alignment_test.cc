@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <sstream>
 
 #include "core/error.h"
 #include "synthetic_rig.h"
@@ -58,6 +59,7 @@ struct RayResidual {
 };
 
 TEST(GlobalAlignment, ClosedFormIsTheMinimiserOfEq3) {
+  double worst = 0.0;  // mm
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const Scene scene = MakeScene(14, seed);
     const GlobalAlignment alignment(kLandmarks, scene.rays);
@@ -82,6 +84,7 @@ TEST(GlobalAlignment, ClosedFormIsTheMinimiserOfEq3) {
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     EXPECT_LT((t - t_ceres).norm(), 1e-6) << summary.BriefReport();
+    worst = std::max(worst, (t - t_ceres).norm());
     // The noisy rays put it near the true translation, and it beats nearby translations.
     EXPECT_LT((t - scene.t_true).norm(), 30.0);
     const double energy = alignment.Energy(scene.x.data(), t);
@@ -92,6 +95,9 @@ TEST(GlobalAlignment, ClosedFormIsTheMinimiserOfEq3) {
                 alignment.Energy(scene.x.data(), Eigen::Vector3d(t - Eigen::Vector3d::Unit(k))));
     }
   }
+  std::ostringstream worst_text;
+  worst_text << std::scientific << worst;
+  RecordProperty("max_distance_to_ceres_mm", worst_text.str());
 }
 
 TEST(GlobalAlignment, ExactRaysRecoverTheTranslation) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <sstream>
 
 #include "core/error.h"
 #include "io/character_io.h"
@@ -63,6 +64,7 @@ TEST(LandmarkJacobian, MatchesJetsOnDdcAtRandomPoses) {
   std::mt19937 rng(20200614);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Eigen::MatrixXd reused;  // zeroed once, then only the pattern is written
+  double worst = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::VectorXd dofs = character.rest_dofs;
     for (int d = 0; d < dofs.size(); ++d) dofs[d] += uniform(rng);
@@ -70,8 +72,13 @@ TEST(LandmarkJacobian, MatchesJetsOnDdcAtRandomPoses) {
     const Eigen::MatrixXd actual =
         AnalyticJacobian(jacobian, character.skeleton, character.landmarks, dofs, &reused);
     const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
-    EXPECT_LE((actual - expected).cwiseAbs().maxCoeff(), 1e-8 * scale) << "trial " << trial;
+    const double difference = (actual - expected).cwiseAbs().maxCoeff();
+    EXPECT_LE(difference, 1e-8 * scale) << "trial " << trial;
+    worst = std::max(worst, difference / scale);
   }
+  std::ostringstream worst_text;
+  worst_text << std::scientific << worst;
+  RecordProperty("max_relative_difference", worst_text.str());
   // The root translation (weight 1000: metres to mm) moves every landmark alike; the root
   // rotation does not.
   const int tx = character.skeleton.FindDof("translate_x");

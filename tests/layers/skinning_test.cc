@@ -110,7 +110,8 @@ TEST(Skinning, RigidBoneMovesItsPointsRigidly) {
   const std::vector<Eigen::Vector3d> out = Skinned(rig, 0.7, SkinningMethod::kDualQuaternion);
   const Eigen::Matrix3d r = RotationX(0.7);
   const int tip = static_cast<int>(rig.vertices.size()) - 1;  // weight 1 on the twist bone
-  const Eigen::Vector3d expected = Eigen::Vector3d(50, 0, 0) + r * (rig.vertices[tip] - Eigen::Vector3d(50, 0, 0));
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d(50, 0, 0) + r * (rig.vertices[tip] - Eigen::Vector3d(50, 0, 0));
   EXPECT_LT((out[tip] - expected).norm(), 1e-9);
 }
 

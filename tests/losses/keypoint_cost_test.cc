@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -196,12 +197,14 @@ TEST_F(KeypointCostTest, GlobalAlignmentCancelsTheRootTranslation) {
   for (size_t m = 0; m < landmarks.size(); ++m) EXPECT_LT((landmarks[m] - expected[m]).norm(), 5.0);
 }
 
-TEST_F(KeypointCostTest, LowConfidenceDetectionsGiveZeroResidualsAndRows) {
+TEST_F(KeypointCostTest, LowConfidenceAndBrokenDetectionsGiveZeroResidualsAndRows) {
   std::mt19937 rng(11);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
   FrameObservations observations =
       Detect(*rig_, PosedLandmarks(*character_, truth), 3.0, 0.3, &rng);
   observations.keypoints[2][5] = Eigen::Vector3d(-500, 4000, 0.399);  // wild but unconfident
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  observations.keypoints[3][6] = Eigen::Vector3d(nan, nan, 0.9);  // broken: counts as missing
   int low = 0;
   for (KeypointTranslation mode :
        {KeypointTranslation::kTranslationBlock, KeypointTranslation::kGlobalAlignment}) {
@@ -216,7 +219,8 @@ TEST_F(KeypointCostTest, LowConfidenceDetectionsGiveZeroResidualsAndRows) {
     for (int c = 0; c < cost->NumCameras(); ++c) {
       for (int m = 0; m < num_landmarks; ++m) {
         const int i = c * num_landmarks + m;
-        const bool unconfident = observations.keypoints[c][m][2] < 0.4;
+        const bool unconfident =
+            observations.keypoints[c][m][2] < 0.4 || !observations.keypoints[c][m].allFinite();
         for (int k = 0; k < 2; ++k) {
           if (unconfident) {
             EXPECT_EQ(residuals[2 * i + k], 0.0);
@@ -323,7 +327,15 @@ TEST_F(KeypointCostTest, EvaluateDoesNotAllocateOnceWarm) {
     std::vector<double> jacobian_dofs(cost->num_residuals() * truth.size());
     std::vector<double> jacobian_t(cost->num_residuals() * 3);
     double* jacobians[2] = {jacobian_dofs.data(), jacobian_t.data()};
-    ASSERT_TRUE(cost->Evaluate(parameters, residuals.data(), jacobians));  // warms the scratch
+    // A thread's first evaluation sizes its scratch: the counter sees that.
+    allocations = 0;
+    std::thread([&] {
+      count_allocations = true;
+      EXPECT_TRUE(cost->Evaluate(parameters, residuals.data(), jacobians));
+      count_allocations = false;
+    }).join();
+    EXPECT_GT(allocations.load(), 0);
+    ASSERT_TRUE(cost->Evaluate(parameters, residuals.data(), jacobians));  // warms this thread
     allocations = 0;
     count_allocations = true;
     const bool ok = cost->Evaluate(parameters, residuals.data(), jacobians) &&

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/camera.h"
+#include "model/studio_rig.h"
 
 namespace deepcap::testing {
 
@@ -15,20 +16,8 @@ namespace deepcap::testing {
 inline Camera LookAtCamera(int width, int height, double focal_px, const Eigen::Vector3d& eye,
                            const Eigen::Vector3d& target,
                            const Eigen::Vector3d& up = Eigen::Vector3d::UnitY()) {
-  Camera camera;
-  camera.width = width;
-  camera.height = height;
-  camera.fx = camera.fy = focal_px;
-  camera.cx = (width - 1) / 2.0;
-  camera.cy = (height - 1) / 2.0;
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d y = (-up - (-up).dot(z) * z).normalized();
-  const Eigen::Vector3d x = y.cross(z);
-  camera.cam_from_world.rotation.row(0) = x;
-  camera.cam_from_world.rotation.row(1) = y;
-  camera.cam_from_world.rotation.row(2) = z;
-  camera.cam_from_world.translation = -(camera.cam_from_world.rotation * eye);
-  return camera;
+  return deepcap::LookAtCamera(eye, target, up, width, height, focal_px, focal_px,
+                               (width - 1) / 2.0, (height - 1) / 2.0);
 }
 
 // The DDC camera: `angle` (radians) around the vertical axis through `centre`, 0 = on +z.

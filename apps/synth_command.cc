@@ -1,0 +1,49 @@
+// deepcap synth --recipe=datasets/NAME.json [--split=test] [--character=PATH] [--motion=PATH]
+//               [--frames=a:b[:step]] [--cameras=N] [--seed=S] --out=SEQ
+// Renders a synthetic multi-view studio sequence (lib/synth/synthesizer.h); resumable.
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "synth/synthesizer.h"
+
+DEFINE_string(recipe, "", "synthetic studio recipe (datasets/*.json)");
+DEFINE_string(split, "test", "the recipe's split to render (e.g. train or test)");
+DEFINE_int32(cameras, 0, "number of cameras (0: the recipe's)");
+DEFINE_int64(seed, -1, "random seed (-1: the recipe's)");
+DEFINE_int32(threads, 0, "worker threads (0: all cores)");
+DECLARE_string(motion);
+DECLARE_string(frames);
+DECLARE_string(out);
+
+namespace deepcap {
+
+int RunSynth() {
+  if (FLAGS_recipe.empty()) throw Error("--recipe: expected a recipe file");
+  SynthOptions options;
+  options.recipe = FLAGS_recipe;
+  options.split = FLAGS_split;
+  options.frames = FLAGS_frames;
+  options.character = FLAGS_character;
+  options.motion = FLAGS_motion;
+  options.cameras = FLAGS_cameras;
+  options.seed = FLAGS_seed;
+  options.out = FLAGS_out;
+  options.threads = FLAGS_threads;
+  const SynthStats stats = deepcap::RunSynth(options, &std::cerr);
+  nlohmann::json report;
+  report["out"] = options.out;
+  report["frames"] = stats.frames;
+  report["frames_rendered"] = stats.frames_rendered;
+  report["frames_resumed"] = stats.frames_skipped;
+  report["camera_frames"] = stats.camera_frames;
+  report["seconds"] = stats.seconds;
+  report["camera_frames_per_second"] = stats.seconds > 0 ? stats.camera_frames / stats.seconds : 0.0;
+  report["skinned_iou_loss_percent"] = stats.skinned_iou_loss_percent;
+  std::printf("%s\n", report.dump(1).c_str());
+  return 0;
+}
+
+}  // namespace deepcap

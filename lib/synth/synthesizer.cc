@@ -1,0 +1,390 @@
+#include "synth/synthesizer.h"
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/frame_selection.h"
+#include "io/bvh.h"
+#include "io/character_io.h"
+#include "io/deformation_io.h"
+#include "io/mesh_io.h"
+#include "io/openpose.h"
+#include "io/points_json.h"
+#include "io/retarget.h"
+#include "io/sequence.h"
+#include "io/skeletool_calibration.h"
+#include "io/skeletool_meshes.h"
+#include "io/skeletool_motion.h"
+#include "layers/deformation_layer.h"
+#include "model/kinematics.h"
+#include "model/studio_rig.h"
+#include "render/rasterizer.h"
+#include "synth/secondary_motion.h"
+
+namespace deepcap {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+Motion LoadMotion(const std::string& path, const Character& character, const SynthRecipe& recipe) {
+  const std::string ext = Lowercase(fs::path(path).extension().string());
+  if (ext == ".bvh") {
+    if (recipe.retarget_map.empty())
+      throw Error(recipe.path + ": expected \"retarget_map\" for the BVH motion " + path);
+    const Bvh bvh = ReadBvh(path);
+    return RetargetMotion(bvh, character, ReadRetargetMap(recipe.retarget_map), RetargetOptions());
+  }
+  return ReadSkeletoolMotion(path, character.skeleton.NumDofs());
+}
+
+// Per-part colours for characters without a texture: one hue per dominant skin bone.
+std::vector<Eigen::Vector3f> PartColours(const Character& character) {
+  std::vector<Eigen::Vector3f> colours(character.mesh.NumVertices());
+  for (int i = 0; i < character.mesh.NumVertices(); ++i) {
+    int best = character.skin.vertex_begin[i];
+    for (int e = best; e < character.skin.vertex_begin[i + 1]; ++e)
+      if (character.skin.influence_weight[e] > character.skin.influence_weight[best]) best = e;
+    const int bone = character.skin.influence_bone.empty() ? 0 : character.skin.influence_bone[best];
+    const float hue = std::fmod(bone * 0.618034f, 1.0f) * 6.0f;
+    const float x = 1.0f - std::abs(std::fmod(hue, 2.0f) - 1.0f);
+    Eigen::Vector3f rgb = hue < 1 ? Eigen::Vector3f(1, x, 0) : hue < 2 ? Eigen::Vector3f(x, 1, 0)
+                        : hue < 3 ? Eigen::Vector3f(0, 1, x) : hue < 4 ? Eigen::Vector3f(0, x, 1)
+                        : hue < 5 ? Eigen::Vector3f(x, 0, 1) : Eigen::Vector3f(1, 0, x);
+    colours[i] = 0.35f * Eigen::Vector3f::Ones() + 0.6f * rgb;
+  }
+  return colours;
+}
+
+void WriteImageAtomically(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
+  const std::string tmp = TemporaryPathFor(path);
+  if (!cv::imwrite(tmp, image, params)) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error(path + ": cannot write image");
+  }
+  RenameFile(tmp, path);
+}
+
+double Iou(const cv::Mat& a, const cv::Mat& b) {
+  const int both = cv::countNonZero(a & b), either = cv::countNonZero(a | b);
+  return either ? 100.0 * both / either : 100.0;
+}
+
+// The left/right landmark pairs a detector may confuse.
+std::vector<std::pair<int, int>> LeftRightPairs(const LandmarkSet& landmarks) {
+  std::vector<std::pair<int, int>> pairs;
+  for (int m = 0; m < landmarks.Size(); ++m) {
+    const std::string& name = landmarks.landmarks[m].name;
+    if (name.rfind("l_", 0) != 0) continue;
+    const int other = landmarks.Find("r_" + name.substr(2));
+    if (other >= 0) pairs.emplace_back(m, other);
+  }
+  return pairs;
+}
+
+struct Scene {
+  SynthRecipe recipe;
+  Character character;
+  EmbeddedGraph graph;
+  Motion motion;
+  std::vector<int> frames;
+  Rig rig;
+  std::map<int, NodeDeformation> deformation;  // per selected frame, A = 0
+  cv::Mat texture;
+  std::vector<Eigen::Vector3f> part_colours;
+  std::vector<std::string> backgrounds;
+  Eigen::Vector3d light_in_world;
+  uint32_t seed = 0;
+};
+
+// Background image for a camera and frame: green screen or an image of the folder.
+cv::Mat Background(const Scene& scene, const Camera& camera, int frame, int c) {
+  if (scene.backgrounds.empty()) return cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(64, 177, 0));
+  const std::string& file = scene.backgrounds[(frame * 31 + c * 7) % scene.backgrounds.size()];
+  cv::Mat image = cv::imread(file, cv::IMREAD_COLOR);
+  if (image.empty()) throw Error(file + ": cannot read background image");
+  cv::resize(image, image, cv::Size(camera.width, camera.height));
+  return image;
+}
+
+void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::string& out, int frame,
+                 Rasterizer* rasterizer, RasterBuffers* buffers, DeformationOutput<double>* deformed) {
+  const Character& character = scene.character;
+  std::vector<RigidTransformd> world_from_joint;
+  ComputeWorldFromJoint(character.skeleton, scene.motion.frames[frame].data(), &world_from_joint);
+  const NodeDeformation& d = scene.deformation.at(frame);
+  layer.Evaluate(world_from_joint, d.euler.data(), d.translation.data(), nullptr, false, deformed);
+  std::vector<Eigen::Vector3d> landmarks;
+  LandmarkPositions(character.skeleton, character.landmarks, world_from_joint, &landmarks);
+  const std::vector<std::pair<int, int>> pairs = LeftRightPairs(character.landmarks);
+  char name[64];
+  for (int c = 0; c < scene.rig.Size(); ++c) {
+    const Camera& camera = scene.rig.cameras[c];
+    std::mt19937 rng(scene.seed * 1000003u + static_cast<uint32_t>(frame) * 7919u + static_cast<uint32_t>(c));
+    Shading shading;
+    shading.light_direction_in_camera = -(camera.cam_from_world.rotation * scene.light_in_world).normalized();
+    shading.ambient = 0.35;
+    shading.diffuse = 0.65;
+    shading.texture = scene.texture;
+    shading.vertex_rgb = scene.part_colours;
+    RasterOutputs what;
+    what.colour = true;
+    rasterizer->Render(camera, character.mesh, deformed->vertices, what, &shading, buffers);
+    cv::Mat image = Background(scene, camera, frame, c);
+    buffers->colour.copyTo(image, buffers->coverage);
+    const std::string cam = camera.name;
+    std::snprintf(name, sizeof(name), "%06d", frame);
+    WriteImageAtomically(out + "/images/" + cam + "/" + name + ".jpg", image,
+                         {cv::IMWRITE_JPEG_QUALITY, scene.recipe.jpeg_quality});
+    WriteImageAtomically(out + "/masks/" + cam + "/" + name + ".png", buffers->coverage, {});
+
+    // Detections: projection + noise, misses when occluded or at random, left/right swaps.
+    std::normal_distribution<double> noise(0.0, scene.recipe.keypoint_noise_px);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<Eigen::Vector3d> detected(landmarks.size(), Eigen::Vector3d::Zero());
+    for (size_t m = 0; m < landmarks.size(); ++m) {
+      const Eigen::Vector2d p = camera.Project(landmarks[m]);
+      const double nx = noise(rng), ny = noise(rng), confidence = 0.55 + 0.4 * unit(rng);
+      const bool random_miss = unit(rng) < scene.recipe.keypoint_miss_rate;
+      const int px = static_cast<int>(std::lround(p.x())), py = static_cast<int>(std::lround(p.y()));
+      if (px < 0 || py < 0 || px >= camera.width || py >= camera.height || random_miss) continue;
+      const float surface = buffers->depth.at<float>(py, px);
+      if (std::isfinite(surface) && camera.Depth(landmarks[m]) - surface > scene.recipe.occlusion_tolerance_mm)
+        continue;  // hidden behind another part of the body
+      detected[m] = Eigen::Vector3d(p.x() + nx, p.y() + ny, confidence);
+    }
+    for (const auto& [l, r] : pairs) {
+      if (unit(rng) < scene.recipe.keypoint_swap_rate) std::swap(detected[l], detected[r]);
+    }
+    PersonKeypoints person;
+    person.keypoints.assign(kBody25Count, Eigen::Vector3d::Zero());
+    for (size_t m = 0; m < landmarks.size(); ++m) {
+      const int index = character.landmarks.landmarks[m].openpose_index;
+      if (index >= 0) person.keypoints[index] = detected[m];
+    }
+    WriteOpenPoseJson(out + "/keypoints/" + cam + "/" + name + "_keypoints.json", {person});
+  }
+}
+
+}  // namespace
+
+SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
+  if (options.out.empty()) throw Error("--out: expected the sequence folder");
+  Scene scene;
+  scene.recipe = ReadSynthRecipe(options.recipe);
+  SynthRecipe& recipe = scene.recipe;
+  if (!options.character.empty()) recipe.character = options.character;
+  if (options.cameras > 0) recipe.cameras = options.cameras;
+  if (options.seed >= 0) recipe.seed = static_cast<uint32_t>(options.seed);
+  scene.seed = recipe.seed;
+  if (!recipe.motions.count(options.split))
+    throw Error(recipe.path + ": no split '" + options.split + "'");
+  const std::string motion_path = options.motion.empty() ? recipe.motions[options.split] : options.motion;
+
+  CharacterOptions character_options;
+  character_options.landmarks_path = recipe.landmarks;
+  scene.character = LoadCharacter(recipe.character, character_options);
+  Character& character = scene.character;
+  if (character.landmarks.Size() == 0)
+    throw Error(recipe.character + ": the synthetic studio needs a landmark file for the character");
+  const std::vector<Eigen::Vector3d> rest_landmarks = LandmarkRestPositions(character);
+  scene.graph = recipe.graph_mesh.empty()
+                    ? BuildEmbeddedGraphFromTemplate(character.mesh, recipe.graph_nodes,
+                                                     character.vertex_rigidity, recipe.seed, rest_landmarks)
+                    : BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadMesh(recipe.graph_mesh),
+                                                      character.vertex_rigidity, rest_landmarks);
+  scene.motion = LoadMotion(motion_path, character, recipe);
+  if (scene.motion.fps <= 0) scene.motion.fps = 25.0;
+  scene.frames = ParseFrameSelection(options.frames.empty() ? recipe.frames[options.split] : options.frames,
+                                     scene.motion.NumFrames());
+  const DeformationLayer layer(character, scene.graph);
+
+  // Secondary motion from the motion's first frame, so a frame's deformation does not depend on
+  // which frames are selected.
+  SecondaryMotionOptions secondary = recipe.secondary;
+  secondary.seed = recipe.seed;
+  SecondaryMotion simulation(scene.graph, secondary, scene.motion.fps);
+  DeformationOutput<double> skinned;
+  std::vector<RigidTransformd> world_from_joint;
+  std::vector<double> node_translation;
+  Eigen::AlignedBox3d volume;
+  const int last = scene.frames.back();
+  for (int f = 0, next = 0; f <= last; ++f) {
+    ComputeWorldFromJoint(character.skeleton, scene.motion.frames[f].data(), &world_from_joint);
+    layer.Evaluate(world_from_joint, nullptr, nullptr, nullptr, false, &skinned);
+    simulation.Step(skinned.nodes, skinned.node_skinning, &node_translation);
+    if (next < static_cast<int>(scene.frames.size()) && scene.frames[next] == f) {
+      NodeDeformation d;
+      d.euler = Eigen::VectorXd::Zero(3 * scene.graph.NumNodes());
+      d.translation = Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
+      scene.deformation[f] = d;
+      for (const Eigen::Vector3d& v : skinned.vertices) volume.extend(v);
+      ++next;
+    }
+  }
+
+  // The studio: the rig of the recipe, or a generated one around the capture volume.
+  if (!recipe.calibration.empty()) {
+    scene.rig = ReadSkeletoolCalibration(recipe.calibration);
+  } else {
+    StudioRigOptions rig;
+    rig.num_cameras = recipe.cameras;
+    rig.target_in_world = volume.center();
+    const double extent = 0.5 * std::hypot(volume.sizes().x(), volume.sizes().z());
+    rig.radius_mm = std::max(recipe.ring_radius_mm, 2.5 * extent + 1500.0);
+    // Ring heights are above the floor, the lowest point of the body over the sequence.
+    rig.low_height_mm = volume.min().y() + recipe.low_height_mm;
+    rig.high_height_mm = volume.min().y() + recipe.high_height_mm;
+    rig.fx = rig.fy = recipe.focal_px;
+    scene.rig = MakeStudioRig(rig);
+  }
+  std::mt19937 light_rng(recipe.seed);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6);
+  scene.light_in_world = Eigen::Vector3d(std::sin(angle(light_rng)), -1.0, std::sin(angle(light_rng))).normalized();
+  if (!character.mesh.texture_path.empty() && fs::exists(character.mesh.texture_path)) {
+    scene.texture = cv::imread(character.mesh.texture_path, cv::IMREAD_COLOR);
+  } else {
+    scene.part_colours = PartColours(character);
+  }
+  if (recipe.background != "green") {
+    for (const auto& entry : fs::directory_iterator(recipe.background)) scene.backgrounds.push_back(entry.path().string());
+    std::sort(scene.backgrounds.begin(), scene.backgrounds.end());
+    if (scene.backgrounds.empty()) throw Error(recipe.background + ": expected background images");
+  }
+
+  // Layout and ground truth (deterministic, so rewriting them on resume gives the same bytes).
+  SequenceInfo info;
+  info.character = fs::absolute(recipe.character).lexically_normal().string();
+  info.landmarks = character_options.landmarks_path.empty() ? DefaultLandmarksPath(recipe.character)
+                                                            : recipe.landmarks;
+  info.fps = scene.motion.fps;
+  info.frames = scene.frames;
+  for (const Camera& camera : scene.rig.cameras) info.cameras.push_back(camera.name);
+  info.units = "mm";
+  info.recipe = recipe.json;
+  info.seed = recipe.seed;
+  CreateSequenceLayout(options.out, info, scene.rig, /*with_ground_truth=*/true);
+  fs::create_directories(options.out + "/.synth");  // per-frame completion markers
+  Motion gt_motion;
+  DeformationSequence gt_deformation;
+  gt_deformation.num_nodes = scene.graph.NumNodes();
+  MeshSequence gt_meshes;
+  FramePoints gt_landmarks;
+  std::vector<Eigen::Vector3d> points;
+  for (int f : scene.frames) {
+    gt_motion.frame_ids.push_back(f);
+    gt_motion.frames.push_back(scene.motion.frames[f]);
+    gt_deformation.frames[f] = scene.deformation[f];
+    ComputeWorldFromJoint(character.skeleton, scene.motion.frames[f].data(), &world_from_joint);
+    LandmarkPositions(character.skeleton, character.landmarks, world_from_joint, &points);
+    NamedPoints& named = gt_landmarks[f];
+    for (int m = 0; m < character.landmarks.Size(); ++m) named.emplace_back(character.landmarks.landmarks[m].name, points[m]);
+    layer.Evaluate(world_from_joint, scene.deformation[f].euler.data(), scene.deformation[f].translation.data(),
+                   nullptr, false, &skinned);
+    gt_meshes.frame_ids.push_back(f);
+    gt_meshes.frames.push_back(skinned.vertices);
+  }
+  gt_motion.fps = scene.motion.fps;
+  WriteSkeletoolMotion(options.out + "/gt/motion.motion", gt_motion);
+  WriteDeformation(options.out + "/gt/deformation.json", gt_deformation);
+  WriteSkeletoolMeshes(options.out + "/gt/meshes.meshes", gt_meshes);
+  WriteFramePoints(options.out + "/gt/landmarks3d.json", gt_landmarks);
+
+  // Render the frames not finished yet, in parallel.
+  SynthStats stats;
+  stats.frames = static_cast<int>(scene.frames.size());
+  std::vector<int> todo;
+  for (int f : scene.frames) {
+    if (fs::exists(options.out + "/.synth/" + std::to_string(f) + ".done")) {
+      ++stats.frames_skipped;
+    } else {
+      todo.push_back(f);
+    }
+  }
+  if (options.stop_after_frames >= 0 && static_cast<int>(todo.size()) > options.stop_after_frames)
+    todo.resize(options.stop_after_frames);
+  const int threads = std::max(1, options.threads > 0 ? options.threads
+                                                      : static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<int> next{0}, done{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  double last_report = -1;
+  auto worker = [&] {
+    Rasterizer rasterizer;
+    RasterBuffers buffers;
+    DeformationOutput<double> deformed;
+    while (true) {
+      const int index = next++;
+      if (index >= static_cast<int>(todo.size())) return;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure) return;
+      }
+      try {
+        RenderFrame(scene, layer, options.out, todo[index], &rasterizer, &buffers, &deformed);
+        WriteStringAtomically(options.out + "/.synth/" + std::to_string(todo[index]) + ".done", "");
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        failure = std::current_exception();
+        return;
+      }
+      const int finished = ++done;
+      std::lock_guard<std::mutex> lock(mutex);
+      const double t = elapsed();
+      if (progress && (t - last_report > 2.0 || finished == static_cast<int>(todo.size()))) {
+        last_report = t;
+        const double rate = finished / std::max(t, 1e-9);
+        const double eta = (todo.size() - finished) / std::max(rate, 1e-9);
+        *progress << "synth: " << finished << "/" << todo.size() << " frames, "
+                  << static_cast<int>(rate * scene.rig.Size() * 10) / 10.0 << " camera-frames/s, ETA "
+                  << static_cast<int>(eta) << " s\n" << std::flush;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  stats.seconds = elapsed();
+  stats.frames_rendered = done;
+  stats.camera_frames = done * scene.rig.Size();
+
+  // How much the skinned-only surface misses at the middle frame.
+  const int middle = scene.frames[scene.frames.size() / 2];
+  ComputeWorldFromJoint(character.skeleton, scene.motion.frames[middle].data(), &world_from_joint);
+  DeformationOutput<double> truth;
+  layer.Evaluate(world_from_joint, scene.deformation[middle].euler.data(),
+                 scene.deformation[middle].translation.data(), nullptr, false, &truth);
+  layer.Evaluate(world_from_joint, nullptr, nullptr, nullptr, false, &skinned);
+  Rasterizer rasterizer;
+  double loss = 0;
+  for (const Camera& camera : scene.rig.cameras) {
+    std::vector<Eigen::Vector2d> a, b;
+    ProjectPoints(camera, truth.vertices, &a);
+    ProjectPoints(camera, skinned.vertices, &b);
+    cv::Mat ca, cb;
+    rasterizer.RenderCoverage(camera, character.mesh.faces, a, &ca);
+    rasterizer.RenderCoverage(camera, character.mesh.faces, b, &cb);
+    loss += 100.0 - Iou(ca, cb);
+  }
+  stats.skinned_iou_loss_percent = loss / scene.rig.Size();
+  return stats;
+}
+
+}  // namespace deepcap

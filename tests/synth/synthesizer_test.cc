@@ -1,0 +1,129 @@
+#include "synth/synthesizer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "io/character_io.h"
+#include "io/openpose.h"
+#include "io/points_json.h"
+#include "io/sequence.h"
+#include "io/skeletool_meshes.h"
+#include "render/rasterizer.h"
+#include "test_data.h"
+
+namespace deepcap {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small DDC recipe: 3 cameras, noise-free detections unless asked.
+std::string WriteRecipe(const std::string& dir, double noise, double miss, double swap) {
+  const std::string ddc = testing::DdcPath("");
+  nlohmann::json recipe = {
+      {"name", "test"},
+      {"character", ddc + "ddc.character"},
+      {"graph_mesh", ddc + "ddc_graph.obj"},
+      {"splits", {{"test", {{"motion", ddc + "skeletoolToGTPose/poseAngles.motion"}, {"frames", "40:44"}}}}},
+      {"rig", {{"cameras", 3}}},
+      {"keypoints", {{"noise_px", noise}, {"miss_rate", miss}, {"swap_rate", swap}}},
+      {"seed", 3}};
+  const std::string path = dir + "/recipe.json";
+  std::ofstream(path) << recipe.dump(1);
+  return path;
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(Synthesizer, KeypointsAreProjectionsAndMasksAreTheGroundTruthMesh) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const std::string dir = testing::TempDir("synth_exact");
+  SynthOptions options;
+  options.recipe = WriteRecipe(dir, 0.0, 0.0, 0.0);
+  options.out = dir + "/seq";
+  const SynthStats stats = RunSynth(options, nullptr);
+  EXPECT_EQ(stats.frames, 4);
+  EXPECT_EQ(stats.camera_frames, 12);
+
+  const Sequence sequence = Sequence::Open(options.out);
+  const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
+  const FramePoints gt = ReadFramePoints(options.out + "/gt/landmarks3d.json");
+  const MeshSequence meshes = ReadSkeletoolMeshes(options.out + "/gt/meshes.meshes", character.mesh.NumVertices());
+  ASSERT_EQ(meshes.frames.size(), 4u);
+  Rasterizer rasterizer;
+  int detected = 0;
+  for (int c = 0; c < sequence.rig().Size(); ++c) {
+    const Camera& camera = sequence.rig().cameras[c];
+    for (size_t i = 0; i < meshes.frame_ids.size(); ++i) {
+      const int frame = meshes.frame_ids[i];
+      // Mask = the rasterised ground-truth mesh, pixel for pixel.
+      std::vector<Eigen::Vector2d> projected;
+      ProjectPoints(camera, meshes.frames[i], &projected);
+      cv::Mat coverage;
+      rasterizer.RenderCoverage(camera, character.mesh.faces, projected, &coverage);
+      const cv::Mat mask = sequence.ReadMask(c, frame);
+      EXPECT_EQ(cv::countNonZero(mask != coverage), 0) << camera.name << " frame " << frame;
+      // Detections = projections of the ground-truth landmarks (or missing when occluded).
+      const std::vector<Eigen::Vector3d> keypoints =
+          sequence.ReadLandmarkDetections(c, frame, character.landmarks);
+      for (const auto& [name, position] : gt.at(frame)) {
+        const int m = character.landmarks.Find(name);
+        if (character.landmarks.landmarks[m].openpose_index < 0 || keypoints[m][2] == 0) continue;
+        const Eigen::Vector2d p = camera.Project(position);
+        EXPECT_LT((keypoints[m].head<2>() - p).norm(), 1e-6) << name;
+        ++detected;
+      }
+    }
+  }
+  // Landmarks behind the body are missing (depth test); from any view most are visible.
+  const int detectable = 3 * 4 * 19;
+  EXPECT_GT(detected, detectable * 6 / 10) << detected << " of " << detectable;
+  EXPECT_LT(detected, detectable);
+}
+
+TEST(Synthesizer, ResumedRunEqualsAnUninterruptedOne) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const std::string dir = testing::TempDir("synth_resume");
+  SynthOptions options;
+  options.recipe = WriteRecipe(dir, 3.0, 0.02, 0.01);
+  options.out = dir + "/whole";
+  RunSynth(options, nullptr);
+  options.out = dir + "/resumed";
+  options.stop_after_frames = 1;
+  const SynthStats first = RunSynth(options, nullptr);
+  EXPECT_EQ(first.frames_rendered, 1);
+  options.stop_after_frames = -1;
+  const SynthStats second = RunSynth(options, nullptr);
+  EXPECT_EQ(second.frames_skipped, 1);
+  EXPECT_EQ(second.frames_rendered, 3);
+  int compared = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir + "/whole")) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path relative = fs::relative(entry.path(), dir + "/whole");
+    const std::string other = (fs::path(dir + "/resumed") / relative).string();
+    ASSERT_TRUE(fs::exists(other)) << relative;
+    EXPECT_EQ(ReadAll(entry.path()), ReadAll(other)) << relative;
+    ++compared;
+  }
+  EXPECT_GT(compared, 3 * 4 * 3);
+}
+
+TEST(Synthesizer, DefaultSecondaryMotionCostsTheSkinnedSurfaceThreeIouPoints) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const std::string dir = testing::TempDir("synth_iou");
+  SynthOptions options;
+  options.recipe = testing::SourcePath("datasets/ddc_studio.json");
+  options.frames = "850:851";
+  options.out = dir + "/seq";
+  const SynthStats stats = RunSynth(options, nullptr);
+  EXPECT_GE(stats.skinned_iou_loss_percent, 3.0);
+}
+
+}  // namespace
+}  // namespace deepcap
