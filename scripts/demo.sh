@@ -19,6 +19,10 @@ echo "== deepcap pose (CMU 01_01.bvh, its own skeleton) =="
 "$bin" pose --motion=/usr/share/assimp/models/BVH/01_01.bvh --frames=0:2752:500 \
   --joints_out="$out/cmu_joints.json"
 
+echo "== deepcap synth (cmu_bcn_studio, 20 test frames, 14 cameras) =="
+rm -rf "$out/cmu_bcn_test"
+"$bin" synth --recipe=datasets/cmu_bcn_studio.json --split=test --frames=0:200:10 --out="$out/cmu_bcn_test"
+
 ddc=../shared/data/ddc
 if [ -f "$ddc/ddc.character" ]; then
   echo "== deepcap info (DDC) =="

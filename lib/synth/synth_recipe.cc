@@ -43,6 +43,7 @@ SynthRecipe ReadSynthRecipe(const std::string& path) {
   Get(j, path, "graph_mesh", &r.graph_mesh);
   r.graph_mesh = Resolve(path, r.graph_mesh);
   Get(j, path, "graph_nodes", &r.graph_nodes);
+  Get(j, path, "default_rigidity", &r.default_rigidity);
   Get(j, path, "retarget_map", &r.retarget_map);
   r.retarget_map = Resolve(path, r.retarget_map);
   if (!j.contains("splits") || !j["splits"].is_object() || j["splits"].empty())

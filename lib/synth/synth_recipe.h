@@ -18,6 +18,7 @@ struct SynthRecipe {
   std::string landmarks;           // empty: the character's default landmark file
   std::string graph_mesh;          // graph mesh of the original kind, or
   int graph_nodes = 150;           // nodes of a graph built from the template
+  double default_rigidity = 10.0;  // per-vertex rigidity when the character has no segmentation
   std::map<std::string, std::string> motions;  // split -> .motion or .bvh
   std::map<std::string, std::string> frames;   // split -> frame selection (core/frame_selection.h)
   std::string retarget_map;        // for BVH motions

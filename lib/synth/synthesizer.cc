@@ -201,6 +201,8 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   Character& character = scene.character;
   if (character.landmarks.Size() == 0)
     throw Error(recipe.character + ": the synthetic studio needs a landmark file for the character");
+  if (character.vertex_rigidity.empty())
+    character.vertex_rigidity.assign(character.mesh.NumVertices(), recipe.default_rigidity);
   const std::vector<Eigen::Vector3d> rest_landmarks = LandmarkRestPositions(character);
   scene.graph = recipe.graph_mesh.empty()
                     ? BuildEmbeddedGraphFromTemplate(character.mesh, recipe.graph_nodes,

@@ -73,6 +73,17 @@ if [ -f "$bvh" ]; then
   check "bvh pose" [ "$(json_value "$tmp/cmu.json" ".keys().__len__()")" = 3 ]
 fi
 
+if [ -f "$bcn" ] && [ -f "$bvh" ]; then
+  here=$(cd "$(dirname "$0")/../.." && pwd)
+  "$bin" synth --recipe="$here/datasets/cmu_bcn_studio.json" --frames=0:3 --cameras=2 \
+    --out="$tmp/seq" > "$tmp/synth.json" 2> /dev/null
+  check "synth frames" [ "$(json_value "$tmp/synth.json" "['camera_frames']")" = 6 ]
+  check "synth layout" [ -f "$tmp/seq/images/cam01/000002.jpg" ] && [ -f "$tmp/seq/gt/landmarks3d.json" ]
+  check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
+  check "synth unknown split" fails_with "no split 'nope'" "$bin" synth \
+    --recipe="$here/datasets/cmu_bcn_studio.json" --split=nope --out="$tmp/seq3"
+fi
+
 check "missing character" fails_with "not found" "$bin" info --character="$tmp/none.character"
 printf 'skeletool character file v1.0\nbogus\n' > "$tmp/bad.character"
 check "bad character names file and line" fails_with "bad.character:2" "$bin" info --character="$tmp/bad.character"
