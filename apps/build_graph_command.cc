@@ -11,7 +11,8 @@
 #include "io/mesh_io.h"
 #include "model/embedded_graph.h"
 
-DEFINE_string(graph_mesh, "", "decimated graph mesh whose vertices are the nodes (as the original)");
+DEFINE_string(graph_mesh, "",
+              "decimated graph mesh whose vertices are the nodes (as the original)");
 DEFINE_int32(nodes, 500, "node count when building from the template alone");
 DEFINE_uint32(graph_seed, 0, "seed of the first node when building from the template");
 DEFINE_string(out, "", "output path");

@@ -33,7 +33,8 @@ const Command kCommands[] = {
 };
 
 void PrintUsage() {
-  std::fprintf(stderr, "usage: deepcap <command> [--flags]   (deepcap <command> --help)\ncommands:\n");
+  std::fprintf(stderr,
+               "usage: deepcap <command> [--flags]   (deepcap <command> --help)\ncommands:\n");
   for (const Command& c : kCommands) std::fprintf(stderr, "  %-12s %s\n", c.name, c.help);
 }
 

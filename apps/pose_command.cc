@@ -18,14 +18,15 @@
 #include "io/deformation_io.h"
 #include "io/graph_io.h"
 #include "io/mesh_io.h"
+#include "io/points_json.h"
 #include "io/skeletool_meshes.h"
+#include "io/skeletool_motion.h"
 #include "layers/deformation_layer.h"
 #include "layers/skinning.h"
-#include "io/points_json.h"
-#include "io/skeletool_motion.h"
 #include "model/kinematics.h"
 
-DEFINE_string(motion, "", "motion: a Skeletool .motion, a .bvh, or the character's own assimp file");
+DEFINE_string(motion, "",
+              "motion: a Skeletool .motion, a .bvh, or the character's own assimp file");
 DEFINE_string(frames, "", "frames to pose: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
 DEFINE_string(joints_out, "", "write joint positions (JSON)");
 DEFINE_string(markers_out, "", "write marker positions (JSON)");
@@ -60,7 +61,8 @@ int RunPose() {
     if (motion_ext == ".motion") {
       motion = ReadSkeletoolMotion(FLAGS_motion, skeleton.NumDofs());
     } else if (motion_ext == ".bvh") {
-      throw Error(FLAGS_motion + ": posing a character with a BVH needs retargeting; "
+      throw Error(FLAGS_motion +
+                  ": posing a character with a BVH needs retargeting; "
                   "run without --character to pose the BVH's own skeleton");
     } else {
       motion = ReadAssimpAnimation(FLAGS_motion, *character);
@@ -88,7 +90,8 @@ int RunPose() {
   if (!FLAGS_graph.empty()) {
     graph = ReadEmbeddedGraph(FLAGS_graph, character->mesh.NumVertices());
     layer.emplace(*character, graph);
-    if (!FLAGS_deformation.empty()) deformation = ReadDeformation(FLAGS_deformation, graph.NumNodes());
+    if (!FLAGS_deformation.empty())
+      deformation = ReadDeformation(FLAGS_deformation, graph.NumNodes());
   }
   if (!FLAGS_mesh_out.empty()) std::filesystem::create_directories(FLAGS_mesh_out);
   MeshSequence meshes;
@@ -111,7 +114,8 @@ int RunPose() {
       j.emplace_back(skeleton.joints[k].name, world_from_joint[k].translation);
     MarkerPositions(skeleton, world_from_joint, &points);
     NamedPoints& m = markers[f];
-    for (int k = 0; k < skeleton.NumMarkers(); ++k) m.emplace_back(skeleton.markers[k].name, points[k]);
+    for (int k = 0; k < skeleton.NumMarkers(); ++k)
+      m.emplace_back(skeleton.markers[k].name, points[k]);
     if (character) {
       LandmarkPositions(skeleton, character->landmarks, world_from_joint, &points);
       NamedPoints& l = landmarks[f];
@@ -127,10 +131,12 @@ int RunPose() {
                       has ? it->second.translation.data() : nullptr, nullptr, false, &deformed);
       posed.vertices = deformed.vertices;
     } else {
-      ComputeBoneTransforms(character->skin, world_from_joint, rest_joint_from_world, &bone_transforms);
-      SkinPoints(character->skin, bone_transforms, character->mesh.vertices,
-                 FLAGS_skinning == "dqs" ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinearBlend,
-                 &posed.vertices);
+      ComputeBoneTransforms(character->skin, world_from_joint, rest_joint_from_world,
+                            &bone_transforms);
+      SkinPoints(
+          character->skin, bone_transforms, character->mesh.vertices,
+          FLAGS_skinning == "dqs" ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinearBlend,
+          &posed.vertices);
     }
     if (!FLAGS_mesh_out.empty()) {
       char name[32];
@@ -166,7 +172,8 @@ int RunPose() {
       hi = std::max(hi, p[1]);
     }
     const Eigen::Vector3d& root = j.front().second;
-    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", frames[i], root[0], root[1], root[2], lo, hi);
+    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", frames[i], root[0], root[1], root[2], lo,
+                hi);
   }
   return 0;
 }

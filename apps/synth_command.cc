@@ -40,7 +40,8 @@ int RunSynth() {
   report["frames_resumed"] = stats.frames_skipped;
   report["camera_frames"] = stats.camera_frames;
   report["seconds"] = stats.seconds;
-  report["camera_frames_per_second"] = stats.seconds > 0 ? stats.camera_frames / stats.seconds : 0.0;
+  report["camera_frames_per_second"] =
+      stats.seconds > 0 ? stats.camera_frames / stats.seconds : 0.0;
   report["skinned_iou_loss_percent"] = stats.skinned_iou_loss_percent;
   std::printf("%s\n", report.dump(1).c_str());
   return 0;

@@ -12,7 +12,9 @@ namespace deepcap::testing {
 inline std::string SharedPath(const std::string& relative) {
   return std::string(DEEPCAP_SHARED_DIR) + "/" + relative;
 }
-inline std::string DdcPath(const std::string& relative) { return SharedPath("data/ddc/" + relative); }
+inline std::string DdcPath(const std::string& relative) {
+  return SharedPath("data/ddc/" + relative);
+}
 inline std::string AssimpModelPath(const std::string& relative) {
   return std::string(DEEPCAP_ASSIMP_MODELS) + "/" + relative;
 }
@@ -30,7 +32,7 @@ inline std::string TempDir(const std::string& name) {
 
 }  // namespace deepcap::testing
 
-#define DEEPCAP_REQUIRE_FILE(path)                                                    \
-  do {                                                                                \
+#define DEEPCAP_REQUIRE_FILE(path)                                                         \
+  do {                                                                                     \
     if (!std::filesystem::exists(path)) GTEST_SKIP() << "test data not found: " << (path); \
   } while (0)

@@ -27,8 +27,7 @@ void RenameFile(const std::string& from, const std::string& to) {
   }
 }
 
-void WriteFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream&)>& write) {
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp = TemporaryPathFor(path);
   try {
     std::ofstream out(tmp, std::ios::binary);

@@ -9,7 +9,8 @@ std::string FormatFileError(const std::string& file, int line, const std::string
   message += ": expected " + expected;
   if (!found.empty()) {
     constexpr size_t kMaxFound = 60;
-    message += ", found '" + (found.size() > kMaxFound ? found.substr(0, kMaxFound) + "..." : found) + "'";
+    message +=
+        ", found '" + (found.size() > kMaxFound ? found.substr(0, kMaxFound) + "..." : found) + "'";
   }
   return message;
 }

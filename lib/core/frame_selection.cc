@@ -40,14 +40,16 @@ std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames) {
     const int step = parts.size() == 3 ? ParseIndex(spec, parts[2]) : 1;
     if (step <= 0) throw Error("frames '" + spec + "': expected a positive step");
     if (end > num_frames || begin >= end)
-      throw Error("frames '" + spec + "': expected a range inside [0, " + std::to_string(num_frames) + ")");
+      throw Error("frames '" + spec + "': expected a range inside [0, " +
+                  std::to_string(num_frames) + ")");
     for (int f = begin; f < end; f += step) frames.push_back(f);
     return frames;
   }
   for (const std::string& part : Split(spec, ',')) {
     const int f = ParseIndex(spec, part);
     if (f >= num_frames)
-      throw Error("frames '" + spec + "': frame " + part + " is outside [0, " + std::to_string(num_frames) + ")");
+      throw Error("frames '" + spec + "': frame " + part + " is outside [0, " +
+                  std::to_string(num_frames) + ")");
     frames.push_back(f);
   }
   return frames;

@@ -39,9 +39,10 @@ double MeanDistanceToMesh(const std::vector<Eigen::Vector3d>& points, const Mesh
 
 void AttachLandmarks(const std::string& character_path, const CharacterOptions& options,
                      Character* character) {
-  const std::string path =
-      options.landmarks_path.empty() ? DefaultLandmarksPath(character_path) : options.landmarks_path;
-  if (!path.empty()) character->landmarks = ReadLandmarks(path, character->skeleton, &character->rest_dofs);
+  const std::string path = options.landmarks_path.empty() ? DefaultLandmarksPath(character_path)
+                                                          : options.landmarks_path;
+  if (!path.empty())
+    character->landmarks = ReadLandmarks(path, character->skeleton, &character->rest_dofs);
 }
 
 }  // namespace
@@ -67,7 +68,8 @@ MarkerConvention ResolveMarkerConvention(Skeleton* skeleton, const Eigen::Vector
   ComputeWorldFromJoint(*skeleton, zero.data(), &zero_pose);
   ComputeWorldFromJoint(*skeleton, rest_dofs.data(), &rest_pose);
   std::vector<Marker> as_global = skeleton->markers;
-  for (Marker& marker : as_global) marker.offset = zero_pose[marker.joint].Inverse() * marker.offset;
+  for (Marker& marker : as_global)
+    marker.offset = zero_pose[marker.joint].Inverse() * marker.offset;
   MarkerConvention chosen = requested;
   if (chosen == MarkerConvention::kAuto) {
     std::vector<Eigen::Vector3d> local_at_rest, global_at_rest;
@@ -91,11 +93,13 @@ std::vector<double> ReadSegmentationRigidity(const std::string& path, int expect
     if (tokens.size() != 1) file.Fail("one segmentation label per line", tokens[1]);
     const int label = file.ParseInt(tokens[0], "segmentation label");
     const double value = RigidityOfLabel(label);
-    if (value < 0) file.Fail("a label in [0, " + std::to_string(kMaxSegmentationLabel) + "]", tokens[0]);
+    if (value < 0)
+      file.Fail("a label in [0, " + std::to_string(kMaxSegmentationLabel) + "]", tokens[0]);
     rigidity.push_back(value);
   }
   if (expected_vertices >= 0 && static_cast<int>(rigidity.size()) != expected_vertices)
-    ThrowFileError(path, file.line_number(), std::to_string(expected_vertices) + " labels (one per vertex)",
+    ThrowFileError(path, file.line_number(),
+                   std::to_string(expected_vertices) + " labels (one per vertex)",
                    std::to_string(rigidity.size()) + " labels");
   return rigidity;
 }
@@ -129,7 +133,8 @@ Character ReadSkeletoolCharacter(const std::string& path, const CharacterOptions
   character.rest_dofs = Eigen::VectorXd::Zero(character.skeleton.NumDofs());
   if (!pose_path.empty()) {
     const Motion pose = ReadSkeletoolMotion(pose_path, character.skeleton.NumDofs());
-    if (pose.NumFrames() == 0) throw Error(pose_path + ": expected at least one frame (the rest pose)");
+    if (pose.NumFrames() == 0)
+      throw Error(pose_path + ": expected at least one frame (the rest pose)");
     character.rest_dofs = pose.frames[0];
   }
   ResolveMarkerConvention(&character.skeleton, character.rest_dofs, character.mesh,
@@ -138,7 +143,8 @@ Character ReadSkeletoolCharacter(const std::string& path, const CharacterOptions
   if (segmentation.empty() && fs::exists(dir / "segmentation.txt"))
     segmentation = (dir / "segmentation.txt").string();
   if (!segmentation.empty())
-    character.vertex_rigidity = ReadSegmentationRigidity(segmentation, character.mesh.NumVertices());
+    character.vertex_rigidity =
+        ReadSegmentationRigidity(segmentation, character.mesh.NumVertices());
   AttachLandmarks(path, options, &character);
   character.Validate();
   return character;

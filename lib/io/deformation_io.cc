@@ -19,7 +19,8 @@ Eigen::VectorXd ReadArray(const nlohmann::json& frame, const char* key, int num_
                 " numbers, found " + std::to_string(a.is_array() ? a.size() : 0));
   Eigen::VectorXd v(3 * num_nodes);
   for (int i = 0; i < 3 * num_nodes; ++i) {
-    if (!a[i].is_number()) throw Error(where + ": \"" + key + "\"[" + std::to_string(i) + "]: expected a number");
+    if (!a[i].is_number())
+      throw Error(where + ": \"" + key + "\"[" + std::to_string(i) + "]: expected a number");
     v[i] = a[i].get<double>();
   }
   return v;
@@ -47,13 +48,14 @@ DeformationSequence ParseDeformation(const std::string& name, const std::string&
   DeformationSequence sequence;
   sequence.num_nodes = json["nodes"].get<int>();
   if (expected_nodes >= 0 && sequence.num_nodes != expected_nodes)
-    throw Error(name + ": expected " + std::to_string(expected_nodes) + " nodes (the graph's), found " +
-                std::to_string(sequence.num_nodes));
+    throw Error(name + ": expected " + std::to_string(expected_nodes) +
+                " nodes (the graph's), found " + std::to_string(sequence.num_nodes));
   if (!json.contains("frames") || !json["frames"].is_object())
     throw Error(name + ": expected \"frames\": {\"<frame>\": {\"A\": [...], \"T\": [...]}}");
   for (const auto& [key, frame] : json["frames"].items()) {
     int index;
-    if (!ParseInt(key, &index)) throw Error(name + ": expected an integer frame key, found '" + key + "'");
+    if (!ParseInt(key, &index))
+      throw Error(name + ": expected an integer frame key, found '" + key + "'");
     const std::string where = name + ": frame " + key;
     if (!frame.is_object()) throw Error(where + ": expected an object");
     NodeDeformation& d = sequence.frames[index];
@@ -68,8 +70,8 @@ DeformationSequence ReadDeformation(const std::string& path, int expected_nodes)
 }
 
 void WriteDeformation(const std::string& path, const DeformationSequence& sequence) {
-  std::string out = std::string("{\"format\": \"") + kFormat + "\", \"nodes\": " +
-                    std::to_string(sequence.num_nodes) + ", \"frames\": {";
+  std::string out = std::string("{\"format\": \"") + kFormat +
+                    "\", \"nodes\": " + std::to_string(sequence.num_nodes) + ", \"frames\": {";
   bool first = true;
   for (const auto& [frame, d] : sequence.frames) {
     if (d.euler.size() != 3 * sequence.num_nodes || d.translation.size() != 3 * sequence.num_nodes)

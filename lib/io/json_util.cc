@@ -18,7 +18,9 @@ nlohmann::json ParseJson(const std::string& name, const std::string& contents) {
   }
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) { return ParseJson(path, ReadFileToString(path)); }
+nlohmann::json ReadJsonFile(const std::string& path) {
+  return ParseJson(path, ReadFileToString(path));
+}
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& value, int indent) {
   WriteStringAtomically(path, value.dump(indent) + "\n");

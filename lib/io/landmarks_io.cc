@@ -32,16 +32,19 @@ LandmarkSet ParseLandmarks(const std::string& name, const std::string& contents,
       throw Error(where + ": expected an object with a \"name\"");
     Landmark landmark;
     landmark.name = entry["name"].get<std::string>();
-    if (set.Find(landmark.name) >= 0) throw Error(where + ": duplicate name '" + landmark.name + "'");
+    if (set.Find(landmark.name) >= 0)
+      throw Error(where + ": duplicate name '" + landmark.name + "'");
     if (entry.contains("marker")) {
       const std::string marker = entry["marker"].get<std::string>();
       landmark.marker = skeleton.FindMarker(marker);
-      if (landmark.marker < 0) throw Error(where + " (" + landmark.name + "): unknown marker '" + marker + "'");
+      if (landmark.marker < 0)
+        throw Error(where + " (" + landmark.name + "): unknown marker '" + marker + "'");
       landmark.joint = skeleton.markers[landmark.marker].joint;
     } else if (entry.contains("joint")) {
       const std::string joint = entry["joint"].get<std::string>();
       landmark.joint = skeleton.FindJoint(joint);
-      if (landmark.joint < 0) throw Error(where + " (" + landmark.name + "): unknown joint '" + joint + "'");
+      if (landmark.joint < 0)
+        throw Error(where + " (" + landmark.name + "): unknown joint '" + joint + "'");
     } else {
       throw Error(where + " (" + landmark.name + "): expected \"joint\" or \"marker\"");
     }
@@ -56,7 +59,8 @@ LandmarkSet ParseLandmarks(const std::string& name, const std::string& contents,
     }
     if (entry.contains("openpose") && !entry["openpose"].is_null()) {
       if (!entry["openpose"].is_number_integer())
-        throw Error(where + " (" + landmark.name + "): expected \"openpose\": BODY_25 index or null");
+        throw Error(where + " (" + landmark.name +
+                    "): expected \"openpose\": BODY_25 index or null");
       landmark.openpose_index = entry["openpose"].get<int>();
       if (landmark.openpose_index < 0 || landmark.openpose_index >= 25)
         throw Error(where + " (" + landmark.name + "): openpose index out of [0, 24]");

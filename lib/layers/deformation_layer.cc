@@ -17,8 +17,9 @@ DeformationLayer::DeformationLayer(const Character& character, const EmbeddedGra
   for (size_t j = 0; j < rest.size(); ++j) rest_joint_from_world_[j] = rest[j].Inverse();
   LandmarkPositions(character.skeleton, character.landmarks, rest, &rest_landmarks_);
   if (static_cast<int>(graph.landmark_node.size()) != character.landmarks.Size())
-    throw Error("deformation layer: the graph attaches " + std::to_string(graph.landmark_node.size()) +
-                " landmarks, the character has " + std::to_string(character.landmarks.Size()));
+    throw Error("deformation layer: the graph attaches " +
+                std::to_string(graph.landmark_node.size()) + " landmarks, the character has " +
+                std::to_string(character.landmarks.Size()));
 }
 
 }  // namespace deepcap

@@ -46,7 +46,9 @@ class DeformationLayer {
 
   int NumNodes() const { return graph_.NumNodes(); }
   int NumVertices() const { return character_.mesh.NumVertices(); }
-  const std::vector<RigidTransformd>& rest_joint_from_world() const { return rest_joint_from_world_; }
+  const std::vector<RigidTransformd>& rest_joint_from_world() const {
+    return rest_joint_from_world_;
+  }
   const std::vector<Eigen::Vector3d>& rest_landmarks() const { return rest_landmarks_; }
 
   // world_from_joint: forward kinematics of the pose. node_euler, node_translation: A and T
@@ -68,7 +70,8 @@ class DeformationLayer {
 // Area-weighted unit vertex normals of a mesh with the given vertex positions.
 template <typename T>
 void ComputeVertexNormals(const std::vector<Eigen::Vector3i>& faces,
-                          const std::vector<Vector3<T>>& vertices, std::vector<Vector3<T>>* normals) {
+                          const std::vector<Vector3<T>>& vertices,
+                          std::vector<Vector3<T>>* normals) {
   using std::sqrt;
   normals->assign(vertices.size(), Vector3<T>::Zero());
   for (const Eigen::Vector3i& f : faces) {
@@ -82,11 +85,12 @@ void ComputeVertexNormals(const std::vector<Eigen::Vector3i>& faces,
 }
 
 template <typename T>
-void DeformationLayer::Evaluate(const std::vector<RigidTransform<T>>& world_from_joint,
-                                const typename NonDeduced<T>::type* node_euler,
-                                const typename NonDeduced<T>::type* node_translation,
-                                const typename NonDeduced<RigidTransform<T>>::type* world_from_model,
-                                bool with_normals, DeformationOutput<T>* out) const {
+void DeformationLayer::Evaluate(
+    const std::vector<RigidTransform<T>>& world_from_joint,
+    const typename NonDeduced<T>::type* node_euler,
+    const typename NonDeduced<T>::type* node_translation,
+    const typename NonDeduced<RigidTransform<T>>::type* world_from_model, bool with_normals,
+    DeformationOutput<T>* out) const {
   const Skin& skin = character_.skin;
   const int num_nodes = graph_.NumNodes();
   ComputeBoneTransforms(skin, world_from_joint, rest_joint_from_world_, &out->bone_transforms);
@@ -103,8 +107,9 @@ void DeformationLayer::Evaluate(const std::vector<RigidTransform<T>>& world_from
     out->node_skinning[k] = skinning;
     const Vector3<T> g = graph_.node_position[k].cast<T>();
     Vector3<T> t = Vector3<T>::Zero();
-    if (node_translation) t = Vector3<T>(node_translation[3 * k], node_translation[3 * k + 1],
-                                         node_translation[3 * k + 2]);
+    if (node_translation)
+      t = Vector3<T>(node_translation[3 * k], node_translation[3 * k + 1],
+                     node_translation[3 * k + 2]);
     RigidTransform<T>& d = out->node_deformation[k];
     if (node_euler) {
       d.rotation = EulerZYXToRotationMatrix(node_euler + 3 * k);
@@ -138,7 +143,8 @@ void DeformationLayer::Evaluate(const std::vector<RigidTransform<T>>& world_from
   out->landmarks.resize(num_landmarks);
   for (int m = 0; m < num_landmarks; ++m) {
     const int k = graph_.landmark_node[m];
-    out->landmarks[m] = out->node_skinning[k] * (out->node_deformation[k] * rest_landmarks_[m].cast<T>());
+    out->landmarks[m] =
+        out->node_skinning[k] * (out->node_deformation[k] * rest_landmarks_[m].cast<T>());
   }
   if (with_normals) ComputeVertexNormals(character_.mesh.faces, out->vertices, &out->normals);
 }

@@ -78,7 +78,8 @@ void SkinPoints(const Skin& skin, const std::vector<RigidTransform<T>>& bone_tra
                 std::vector<Vector3<T>>* posed) {
   posed->resize(rest_points.size());
   std::vector<DualQuaternion<T>> bone_dqs;
-  if (method == SkinningMethod::kDualQuaternion) ComputeBoneDualQuaternions(bone_transforms, &bone_dqs);
+  if (method == SkinningMethod::kDualQuaternion)
+    ComputeBoneDualQuaternions(bone_transforms, &bone_dqs);
   for (size_t i = 0; i < rest_points.size(); ++i) {
     const RigidTransform<T> t = method == SkinningMethod::kDualQuaternion
                                     ? BlendDualQuaternions(skin, static_cast<int>(i), bone_dqs)

@@ -18,6 +18,7 @@ namespace deepcap {
 std::unique_ptr<ceres::CostFunction> MakeArapCost(const EmbeddedGraph& graph, int k, int l);
 
 // ScaledLoss(SoftLOneLoss(soft_l1_scale_mm), weight * u_kl). The caller owns it.
-std::unique_ptr<ceres::LossFunction> MakeArapLoss(double weight, double u_kl, double soft_l1_scale_mm);
+std::unique_ptr<ceres::LossFunction> MakeArapLoss(double weight, double u_kl,
+                                                  double soft_l1_scale_mm);
 
 }  // namespace deepcap

@@ -17,12 +17,14 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
       observations_(observations),
       weights_(weights),
       terms_(terms) {
-  if ((terms & kDeformationTerms) && !graph) throw Error("frame energy: deformation terms need a graph");
+  if ((terms & kDeformationTerms) && !graph)
+    throw Error("frame energy: deformation terms need a graph");
   state_ = std::make_unique<FrameState>(character, graph, rig);
   state_->depth_aware_boundary = weights.depth_aware_boundary;
   if (weights.data_to_model) {
     if (static_cast<int>(observations.contours.size()) != rig.Size())
-      throw Error("frame energy: the data-to-model term needs the masks' contours for every camera");
+      throw Error(
+          "frame energy: the data-to-model term needs the masks' contours for every camera");
     state_->contours = &observations.contours;
   }
   ceres::Problem::Options options;
@@ -36,7 +38,8 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
   if (terms & kKeypointTerm) {
     KeypointCostOptions kp;
     kp.weight = weights.keypoint;
-    keypoint_cost_ = new KeypointCost(character.skeleton, character.landmarks, rig, observations, kp);
+    keypoint_cost_ =
+        new KeypointCost(character.skeleton, character.landmarks, rig, observations, kp);
     keypoint_cost_->SetLandmarkWeights(lambda);
     AddBlock(kKeypointTerm, keypoint_cost_, nullptr, {dofs_block(), translation_block()});
   }
@@ -50,7 +53,9 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
         blocks.push_back(euler_block(graph->vertex_node[e]));
         blocks.push_back(node_translation_block(graph->vertex_node[e]));
       }
-      AddBlock(kSilhouetteTerm, new SilhouetteCost(*state_, observations, i, weights.silhouette, weights.data_to_model_weight),
+      AddBlock(kSilhouetteTerm,
+               new SilhouetteCost(*state_, observations, i, weights.silhouette,
+                                  weights.data_to_model_weight),
                nullptr, blocks);
     }
   }
@@ -58,7 +63,8 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
     for (int m = 0; m < character.landmarks.Size(); ++m) {
       const int g = graph->landmark_node[m];
       AddBlock(kKeypointGraphTerm,
-               MakeKeypointGraphCost(*state_, observations, m, weights.keypoint_graph, lambda[m]).release(),
+               MakeKeypointGraphCost(*state_, observations, m, weights.keypoint_graph, lambda[m])
+                   .release(),
                nullptr, {euler_block(g), node_translation_block(g)});
     }
   }
@@ -67,7 +73,8 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
       const int k = graph->edges[e][0], l = graph->edges[e][1];
       for (const auto& [from, to] : {std::pair{k, l}, std::pair{l, k}}) {
         AddBlock(kArapTerm, MakeArapCost(*graph, from, to).release(),
-                 MakeArapLoss(weights.arap, graph->edge_weight[e], weights.arap_soft_l1_scale_mm).release(),
+                 MakeArapLoss(weights.arap, graph->edge_weight[e], weights.arap_soft_l1_scale_mm)
+                     .release(),
                  {euler_block(from), node_translation_block(from), node_translation_block(to)});
       }
     }
@@ -135,12 +142,14 @@ void FrameEnergy::SetLandmarkWeights(const std::vector<double>& lambda) {
   if (keypoint_cost_) keypoint_cost_->SetLandmarkWeights(lambda);
   // The keypoint-graph functors bake lambda in; rebuild them.
   if (terms_ & kKeypointGraphTerm) {
-    for (ceres::ResidualBlockId id : blocks_by_term_[kKeypointGraphTerm]) problem_->RemoveResidualBlock(id);
+    for (ceres::ResidualBlockId id : blocks_by_term_[kKeypointGraphTerm])
+      problem_->RemoveResidualBlock(id);
     blocks_by_term_[kKeypointGraphTerm].clear();
     for (int m = 0; m < character_.landmarks.Size(); ++m) {
       const int g = graph_->landmark_node[m];
       AddBlock(kKeypointGraphTerm,
-               MakeKeypointGraphCost(*state_, observations_, m, weights_.keypoint_graph, lambda[m]).release(),
+               MakeKeypointGraphCost(*state_, observations_, m, weights_.keypoint_graph, lambda[m])
+                   .release(),
                nullptr, {euler_block(g), node_translation_block(g)});
     }
   }

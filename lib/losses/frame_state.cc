@@ -8,7 +8,8 @@
 namespace deepcap {
 
 void EulerZYXDerivatives(const double* euler, Eigen::Matrix3d derivatives[3]) {
-  const Eigen::Matrix3d rx = RotationX(euler[0]), ry = RotationY(euler[1]), rz = RotationZ(euler[2]);
+  const Eigen::Matrix3d rx = RotationX(euler[0]), ry = RotationY(euler[1]),
+                        rz = RotationZ(euler[2]);
   // d/da Rx(a) = Rx(a) [e_x]_x, and likewise for y and z.
   Eigen::Matrix3d kx, ky, kz;
   kx << 0, 0, 0, 0, 0, -1, 0, 1, 0;
@@ -68,7 +69,8 @@ void FrameState::Update() {
     for (int k = 0; k < graph_->NumNodes(); ++k)
       EulerZYXDerivatives(&node_euler[3 * k], &node_rotation_derivative_[3 * k]);
   } else {
-    LandmarkPositions(character_.skeleton, character_.landmarks, world_from_joint_, &landmarks_in_world_);
+    LandmarkPositions(character_.skeleton, character_.landmarks, world_from_joint_,
+                      &landmarks_in_world_);
     for (Eigen::Vector3d& p : landmarks_in_world_) p += translation;
   }
   if (!layer_) return;  // boundaries need the deformed mesh
@@ -82,8 +84,8 @@ void FrameState::Update() {
       rasterizer_.Render(camera, character_.mesh, vertices_in_world_, what, nullptr, &buffers_);
       vertex_depth_[c].resize(n);
       for (int i = 0; i < n; ++i) vertex_depth_[c][i] = camera.Depth(vertices_in_world_[i]);
-      FindVisibleBoundaryVertices(projected_[c], vertex_depth_[c], buffers_.coverage, buffers_.depth,
-                                  depth_tolerance_mm, &boundary_[c]);
+      FindVisibleBoundaryVertices(projected_[c], vertex_depth_[c], buffers_.coverage,
+                                  buffers_.depth, depth_tolerance_mm, &boundary_[c]);
     } else {
       rasterizer_.RenderCoverage(camera, character_.mesh.faces, projected_[c], &coverage_[c]);
       FindBoundaryVertices(projected_[c], coverage_[c], &boundary_[c]);
@@ -107,7 +109,8 @@ void FrameState::AssignContourPixels(int camera) {
   // Bucket the boundary vertices' projections in cells of the pull radius.
   const double radius = data_to_model_radius_px;
   const Camera& cam = rig_.cameras[camera];
-  const int cols = static_cast<int>(cam.width / radius) + 1, rows = static_cast<int>(cam.height / radius) + 1;
+  const int cols = static_cast<int>(cam.width / radius) + 1,
+            rows = static_cast<int>(cam.height / radius) + 1;
   std::vector<std::vector<int>> cells(cols * rows);
   auto cell_of = [&](const Eigen::Vector2d& p, int* cx, int* cy) {
     *cx = std::clamp(static_cast<int>(p.x() / radius), 0, cols - 1);
@@ -150,8 +153,9 @@ std::vector<Eigen::Vector2d> MaskContourPixels(const cv::Mat& mask) {
     const unsigned char* row = mask.ptr<unsigned char>(y);
     for (int x = 0; x < mask.cols; ++x) {
       if (!row[x]) continue;
-      const bool edge = x == 0 || y == 0 || x == mask.cols - 1 || y == mask.rows - 1 || !row[x - 1] ||
-                        !row[x + 1] || !mask.ptr<unsigned char>(y - 1)[x] || !mask.ptr<unsigned char>(y + 1)[x];
+      const bool edge = x == 0 || y == 0 || x == mask.cols - 1 || y == mask.rows - 1 ||
+                        !row[x - 1] || !row[x + 1] || !mask.ptr<unsigned char>(y - 1)[x] ||
+                        !mask.ptr<unsigned char>(y + 1)[x];
       if (edge) contour.emplace_back(x, y);
     }
   }

@@ -63,7 +63,9 @@ class FrameState final : public ceres::EvaluationCallback {
   // sum_k w_ik t_sk,k + t: with the rotation above, V_i = S_i Y_i + s_i (Eq. 10, then t).
   const Eigen::Vector3d& vertex_skinning_translation(int i) const { return vertex_skinning_t_[i]; }
   // dR(A_k)/dA_k[c] for c = 0, 1, 2.
-  const Eigen::Matrix3d& node_rotation_derivative(int k, int c) const { return node_rotation_derivative_[3 * k + c]; }
+  const Eigen::Matrix3d& node_rotation_derivative(int k, int c) const {
+    return node_rotation_derivative_[3 * k + c];
+  }
   int evaluations() const { return evaluations_; }
 
   // Contour pixels pulling vertex i in camera c: their count, mean and the spread

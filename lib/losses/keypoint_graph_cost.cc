@@ -20,9 +20,11 @@ struct KeypointGraphResidual {
   bool operator()(const T* euler, const T* translation, T* residuals) const {
     const Eigen::Vector3d g = state->graph()->node_position[node];
     const Vector3<T> t(translation[0], translation[1], translation[2]);
-    const Vector3<T> y = EulerZYXToRotationMatrix(euler) * (rest_landmark - g).cast<T>() + g.cast<T>() + t;
+    const Vector3<T> y =
+        EulerZYXToRotationMatrix(euler) * (rest_landmark - g).cast<T>() + g.cast<T>() + t;
     const RigidTransformd& skinning = state->node_skinning(node);
-    const Vector3<T> m = skinning.rotation.cast<T>() * y + (skinning.translation + state->translation).cast<T>();
+    const Vector3<T> m =
+        skinning.rotation.cast<T>() * y + (skinning.translation + state->translation).cast<T>();
     for (int c = 0; c < state->rig().Size(); ++c) {
       const Eigen::Vector3d& p = observations->keypoints[c][landmark];
       const double s = sqrt_weight * std::sqrt(EffectiveConfidence(p[2]));
@@ -42,7 +44,8 @@ struct KeypointGraphResidual {
 
 std::unique_ptr<ceres::CostFunction> MakeKeypointGraphCost(const FrameState& state,
                                                            const FrameObservations& observations,
-                                                           int landmark, double weight, double lambda) {
+                                                           int landmark, double weight,
+                                                           double lambda) {
   const EmbeddedGraph* graph = state.graph();
   if (!graph) throw Error("keypoint graph cost: needs an embedded graph");
   if (landmark < 0 || landmark >= static_cast<int>(graph->landmark_node.size()))

@@ -61,7 +61,8 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
     const int k = graph.vertex_node[begin + e];
     const Eigen::Vector3d& g = graph.node_position[k];
     const Eigen::Map<const Eigen::Vector3d> t(parameters[2 * e + 1]);
-    y += graph.vertex_weight[begin + e] * (EulerZYXToRotationMatrix(parameters[2 * e]) * (rest - g) + g + t);
+    y += graph.vertex_weight[begin + e] *
+         (EulerZYXToRotationMatrix(parameters[2 * e]) * (rest - g) + g + t);
   }
   const Eigen::Matrix3d& skinning = state_.vertex_skinning_rotation(vertex_);
   const Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
@@ -101,12 +102,12 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
       const Eigen::Vector3d local = rest - graph.node_position[k];
       Eigen::Matrix3d dy_da;
       for (int a = 0; a < 3; ++a) dy_da.col(a) = w * (derivatives[a] * local);
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e], rows, 3) =
-          dr_dy * dy_da;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e], rows,
+                                                                            3) = dr_dy * dy_da;
     }
     if (jacobians[2 * e + 1]) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1], rows, 3) =
-          w * dr_dy;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1],
+                                                                            rows, 3) = w * dr_dy;
     }
   }
   return true;

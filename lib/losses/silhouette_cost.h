@@ -31,8 +31,8 @@ class SilhouetteCost final : public ceres::CostFunction {
                 double** jacobians) const override;
 
   // The directional weight rho in {0, 1} of vertex `vertex` in camera `camera` (see above).
-  static double DirectionalWeight(const FrameState& state, const DistanceField& field,
-                                  int camera, int vertex);
+  static double DirectionalWeight(const FrameState& state, const DistanceField& field, int camera,
+                                  int vertex);
 
  private:
   const FrameState& state_;

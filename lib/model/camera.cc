@@ -27,7 +27,7 @@ Eigen::Matrix<double, 2, 3> Camera::ProjectJacobian(const Eigen::Vector3d& point
   const double r2 = x * x + y * y;
   const double d = 1 + k1 * r2 + k2 * r2 * r2;
   const double dd = k1 + 2 * k2 * r2;  // d(d)/d(r2)
-  Eigen::Matrix2d distortion;  // of (xd, yd) = d * (x, y)
+  Eigen::Matrix2d distortion;          // of (xd, yd) = d * (x, y)
   distortion << d + 2 * x * x * dd, 2 * x * y * dd, 2 * x * y * dd, d + 2 * y * y * dd;
   Eigen::Matrix<double, 2, 3> normalise;
   normalise << iz, 0, -x * iz, 0, iz, -y * iz;

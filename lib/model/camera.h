@@ -12,7 +12,7 @@ namespace deepcap {
 
 struct Camera {
   std::string name;
-  int width = 0;   // pixels
+  int width = 0;  // pixels
   int height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0, skew = 0;
   double k1 = 0, k2 = 0;  // radial distortion on normalised coordinates
@@ -36,8 +36,8 @@ struct Camera {
 
   template <typename T>
   Eigen::Matrix<T, 2, 1> Project(const Vector3<T>& point_in_world) const {
-    const Vector3<T> p = cam_from_world.rotation.cast<T>() * point_in_world +
-                         cam_from_world.translation.cast<T>();
+    const Vector3<T> p =
+        cam_from_world.rotation.cast<T>() * point_in_world + cam_from_world.translation.cast<T>();
     return ProjectFromCamera(p);
   }
 

@@ -17,10 +17,10 @@ struct Character {
   std::string source_path;
   Mesh mesh;  // template at the rest pose, world mm
   Skeleton skeleton;
-  Skin skin;  // one entry per mesh vertex
-  Eigen::VectorXd rest_dofs;             // the pose the mesh was modelled in
-  std::vector<double> vertex_rigidity;   // per vertex; empty when unknown
-  LandmarkSet landmarks;                 // empty when no landmark file was given
+  Skin skin;                            // one entry per mesh vertex
+  Eigen::VectorXd rest_dofs;            // the pose the mesh was modelled in
+  std::vector<double> vertex_rigidity;  // per vertex; empty when unknown
+  LandmarkSet landmarks;                // empty when no landmark file was given
 
   // Throws Error when the parts disagree (vertex counts, DOF counts).
   void Validate() const;

@@ -64,7 +64,8 @@ void JointPositions(const std::vector<RigidTransform<T>>& world_from_joint,
 }
 
 template <typename T>
-void MarkerPositions(const Skeleton& skeleton, const std::vector<RigidTransform<T>>& world_from_joint,
+void MarkerPositions(const Skeleton& skeleton,
+                     const std::vector<RigidTransform<T>>& world_from_joint,
                      std::vector<Vector3<T>>* markers_in_world) {
   markers_in_world->resize(skeleton.markers.size());
   for (size_t m = 0; m < skeleton.markers.size(); ++m) {

@@ -13,7 +13,8 @@ Eigen::AlignedBox3d Mesh::Bounds() const {
 std::vector<Eigen::Vector3d> Mesh::VertexNormals() const {
   std::vector<Eigen::Vector3d> normals(vertices.size(), Eigen::Vector3d::Zero());
   for (const Eigen::Vector3i& f : faces) {
-    const Eigen::Vector3d n = (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]);
+    const Eigen::Vector3d n =
+        (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]);
     for (int k = 0; k < 3; ++k) normals[f[k]] += n;
   }
   for (Eigen::Vector3d& n : normals) {

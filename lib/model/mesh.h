@@ -10,8 +10,8 @@ namespace deepcap {
 
 struct Mesh {
   std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> faces;          // vertex indices, counter-clockwise
-  std::vector<Eigen::Vector2d> texcoords;      // (u, v) as stored in the file
+  std::vector<Eigen::Vector3i> faces;           // vertex indices, counter-clockwise
+  std::vector<Eigen::Vector2d> texcoords;       // (u, v) as stored in the file
   std::vector<Eigen::Vector3i> face_texcoords;  // per face, indices into texcoords; empty if none
   std::string texture_path;                     // resolved path of the diffuse texture, or empty
 

@@ -35,7 +35,8 @@ int Skeleton::ResolveJoint(const std::string& name, bool last_match) const {
 void Skeleton::Validate() const {
   for (int j = 0; j < NumJoints(); ++j) {
     const Joint& joint = joints[j];
-    if (joint.parent >= j) throw Error("skeleton: joint '" + joint.name + "' comes before its parent");
+    if (joint.parent >= j)
+      throw Error("skeleton: joint '" + joint.name + "' comes before its parent");
     if (std::abs(joint.axis.norm() - 1.0) > 1e-6)
       throw Error("skeleton: joint '" + joint.name + "' has a non-unit axis");
   }

@@ -14,10 +14,10 @@ enum class JointType { kRevolute, kPrismatic };
 struct Joint {
   std::string name;
   JointType type = JointType::kRevolute;
-  int parent = -1;                                  // index into Skeleton::joints, -1 for a root
+  int parent = -1;                                   // index into Skeleton::joints, -1 for a root
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // in the parent's frame, mm
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();   // unit, in the joint's frame
-  double scale = 1.0;                               // translation = offset * scale
+  double scale = 1.0;                                // translation = offset * scale
   // Fixed rotation after the offset, before the joint's own motion. Identity in Skeletool files;
   // assimp skeletons carry their bones' rest orientations here.
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();

@@ -6,7 +6,8 @@ namespace deepcap {
 
 int Skin::MaxInfluences() const {
   int most = 0;
-  for (int i = 0; i < NumVertices(); ++i) most = std::max(most, vertex_begin[i + 1] - vertex_begin[i]);
+  for (int i = 0; i < NumVertices(); ++i)
+    most = std::max(most, vertex_begin[i + 1] - vertex_begin[i]);
   return most;
 }
 

@@ -14,11 +14,14 @@ SecondaryMotion::SecondaryMotion(const EmbeddedGraph& graph, const SecondaryMoti
   if (options.substeps < 1) throw Error("secondary motion: expected at least one sub-step");
   dt_ = 1.0 / fps;
   std::mt19937 rng(options.seed);
-  std::uniform_real_distribution<double> jitter(-options.frequency_jitter, options.frequency_jitter);
+  std::uniform_real_distribution<double> jitter(-options.frequency_jitter,
+                                                options.frequency_jitter);
   omega_.resize(graph.NumNodes());
   for (int k = 0; k < graph.NumNodes(); ++k) {
-    const double rigidity = graph.node_rigidity.empty() ? 10.0 : std::max(graph.node_rigidity[k], 1.0);
-    omega_[k] = 2 * M_PI * options.base_frequency_hz * std::sqrt(rigidity / 10.0) * (1 + jitter(rng));
+    const double rigidity =
+        graph.node_rigidity.empty() ? 10.0 : std::max(graph.node_rigidity[k], 1.0);
+    omega_[k] =
+        2 * M_PI * options.base_frequency_hz * std::sqrt(rigidity / 10.0) * (1 + jitter(rng));
   }
 }
 
@@ -39,8 +42,10 @@ void SecondaryMotion::Step(const std::vector<Eigen::Vector3d>& skinned_nodes,
     const Eigen::Vector3d target_velocity = (skinned_nodes[k] - previous_target_[k]) / dt_;
     const double w = omega_[k], z = options_.damping_ratio;
     for (int s = 1; s <= steps; ++s) {
-      const Eigen::Vector3d p = previous_target_[k] + (skinned_nodes[k] - previous_target_[k]) * (double(s) / steps);
-      const Eigen::Vector3d a = -w * w * (position_[k] - p) - 2 * z * w * (velocity_[k] - target_velocity);
+      const Eigen::Vector3d p =
+          previous_target_[k] + (skinned_nodes[k] - previous_target_[k]) * (double(s) / steps);
+      const Eigen::Vector3d a =
+          -w * w * (position_[k] - p) - 2 * z * w * (velocity_[k] - target_velocity);
       velocity_[k] += h * a;
       position_[k] += h * velocity_[k];
     }

@@ -21,10 +21,10 @@ struct SecondaryMotionOptions {
   double strength = 1.0;           // scales the offsets; 0 disables
   double base_frequency_hz = 2.5;  // natural frequency at rigidity 10
   double damping_ratio = 0.3;
-  double frequency_jitter = 0.1;   // relative per-node variation, seeded
+  double frequency_jitter = 0.1;  // relative per-node variation, seeded
   double max_offset_mm = 60.0;
   int substeps = 8;
-  int smoothing_passes = 2;        // neighbour averaging of the offsets
+  int smoothing_passes = 2;  // neighbour averaging of the offsets
   uint32_t seed = 1;
 };
 
@@ -35,7 +35,8 @@ class SecondaryMotion {
   // Advances by one frame. `skinned_nodes`: node positions without deformation (world mm);
   // `node_skinning`: the nodes' skinning transforms (for the canonical frame). Writes T (3K).
   void Step(const std::vector<Eigen::Vector3d>& skinned_nodes,
-            const std::vector<RigidTransformd>& node_skinning, std::vector<double>* node_translation);
+            const std::vector<RigidTransformd>& node_skinning,
+            std::vector<double>* node_translation);
 
  private:
   const EmbeddedGraph& graph_;

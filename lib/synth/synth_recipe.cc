@@ -47,10 +47,12 @@ SynthRecipe ReadSynthRecipe(const std::string& path) {
   Get(j, path, "retarget_map", &r.retarget_map);
   r.retarget_map = Resolve(path, r.retarget_map);
   if (!j.contains("splits") || !j["splits"].is_object() || j["splits"].empty())
-    throw Error(path + ": expected \"splits\": {\"train\": {\"motion\": ..., \"frames\": ...}, ...}");
+    throw Error(path +
+                ": expected \"splits\": {\"train\": {\"motion\": ..., \"frames\": ...}, ...}");
   for (const auto& [split, entry] : j["splits"].items()) {
     if (!entry.is_object() || !entry.contains("motion") || !entry["motion"].is_string())
-      throw Error(path + ": split '" + split + "': expected {\"motion\": path, \"frames\": \"a:b\"}");
+      throw Error(path + ": split '" + split +
+                  "': expected {\"motion\": path, \"frames\": \"a:b\"}");
     r.motions[split] = Resolve(path, entry["motion"].get<std::string>());
     r.frames[split] = entry.value("frames", "");
   }

@@ -21,12 +21,12 @@ struct SynthRecipe {
   double default_rigidity = 10.0;  // per-vertex rigidity when the character has no segmentation
   std::map<std::string, std::string> motions;  // split -> .motion or .bvh
   std::map<std::string, std::string> frames;   // split -> frame selection (core/frame_selection.h)
-  std::string retarget_map;        // for BVH motions
+  std::string retarget_map;                    // for BVH motions
   int cameras = 14;
   double ring_radius_mm = 3500.0;
   double low_height_mm = 800.0, high_height_mm = 2300.0;  // above the floor
   double focal_px = 1450.0;
-  std::string calibration;         // a .calibration instead of the generated rig
+  std::string calibration;  // a .calibration instead of the generated rig
   SecondaryMotionOptions secondary;
   double keypoint_noise_px = 3.0;
   double keypoint_miss_rate = 0.02;

@@ -58,18 +58,23 @@ std::vector<Eigen::Vector3f> PartColours(const Character& character) {
     int best = character.skin.vertex_begin[i];
     for (int e = best; e < character.skin.vertex_begin[i + 1]; ++e)
       if (character.skin.influence_weight[e] > character.skin.influence_weight[best]) best = e;
-    const int bone = character.skin.influence_bone.empty() ? 0 : character.skin.influence_bone[best];
+    const int bone =
+        character.skin.influence_bone.empty() ? 0 : character.skin.influence_bone[best];
     const float hue = std::fmod(bone * 0.618034f, 1.0f) * 6.0f;
     const float x = 1.0f - std::abs(std::fmod(hue, 2.0f) - 1.0f);
-    Eigen::Vector3f rgb = hue < 1 ? Eigen::Vector3f(1, x, 0) : hue < 2 ? Eigen::Vector3f(x, 1, 0)
-                        : hue < 3 ? Eigen::Vector3f(0, 1, x) : hue < 4 ? Eigen::Vector3f(0, x, 1)
-                        : hue < 5 ? Eigen::Vector3f(x, 0, 1) : Eigen::Vector3f(1, 0, x);
+    Eigen::Vector3f rgb = hue < 1   ? Eigen::Vector3f(1, x, 0)
+                          : hue < 2 ? Eigen::Vector3f(x, 1, 0)
+                          : hue < 3 ? Eigen::Vector3f(0, 1, x)
+                          : hue < 4 ? Eigen::Vector3f(0, x, 1)
+                          : hue < 5 ? Eigen::Vector3f(x, 0, 1)
+                                    : Eigen::Vector3f(1, 0, x);
     colours[i] = 0.35f * Eigen::Vector3f::Ones() + 0.6f * rgb;
   }
   return colours;
 }
 
-void WriteImageAtomically(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
+void WriteImageAtomically(const std::string& path, const cv::Mat& image,
+                          const std::vector<int>& params) {
   const std::string tmp = TemporaryPathFor(path);
   if (!cv::imwrite(tmp, image, params)) {
     std::error_code ignored;
@@ -113,7 +118,8 @@ struct Scene {
 
 // Background image for a camera and frame: green screen or an image of the folder.
 cv::Mat Background(const Scene& scene, const Camera& camera, int frame, int c) {
-  if (scene.backgrounds.empty()) return cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(64, 177, 0));
+  if (scene.backgrounds.empty())
+    return cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(64, 177, 0));
   const std::string& file = scene.backgrounds[(frame * 31 + c * 7) % scene.backgrounds.size()];
   cv::Mat image = cv::imread(file, cv::IMREAD_COLOR);
   if (image.empty()) throw Error(file + ": cannot read background image");
@@ -121,8 +127,9 @@ cv::Mat Background(const Scene& scene, const Camera& camera, int frame, int c) {
   return image;
 }
 
-void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::string& out, int frame,
-                 Rasterizer* rasterizer, RasterBuffers* buffers, DeformationOutput<double>* deformed) {
+void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::string& out,
+                 int frame, Rasterizer* rasterizer, RasterBuffers* buffers,
+                 DeformationOutput<double>* deformed) {
   const Character& character = scene.character;
   std::vector<RigidTransformd> world_from_joint;
   ComputeWorldFromJoint(character.skeleton, scene.motion.frames[frame].data(), &world_from_joint);
@@ -134,9 +141,11 @@ void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::s
   char name[64];
   for (int c = 0; c < scene.rig.Size(); ++c) {
     const Camera& camera = scene.rig.cameras[c];
-    std::mt19937 rng(scene.seed * 1000003u + static_cast<uint32_t>(frame) * 7919u + static_cast<uint32_t>(c));
+    std::mt19937 rng(scene.seed * 1000003u + static_cast<uint32_t>(frame) * 7919u +
+                     static_cast<uint32_t>(c));
     Shading shading;
-    shading.light_direction_in_camera = -(camera.cam_from_world.rotation * scene.light_in_world).normalized();
+    shading.light_direction_in_camera =
+        -(camera.cam_from_world.rotation * scene.light_in_world).normalized();
     shading.ambient = 0.35;
     shading.diffuse = 0.65;
     shading.texture = scene.texture;
@@ -160,10 +169,12 @@ void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::s
       const Eigen::Vector2d p = camera.Project(landmarks[m]);
       const double nx = noise(rng), ny = noise(rng), confidence = 0.55 + 0.4 * unit(rng);
       const bool random_miss = unit(rng) < scene.recipe.keypoint_miss_rate;
-      const int px = static_cast<int>(std::lround(p.x())), py = static_cast<int>(std::lround(p.y()));
+      const int px = static_cast<int>(std::lround(p.x())),
+                py = static_cast<int>(std::lround(p.y()));
       if (px < 0 || py < 0 || px >= camera.width || py >= camera.height || random_miss) continue;
       const float surface = buffers->depth.at<float>(py, px);
-      if (std::isfinite(surface) && camera.Depth(landmarks[m]) - surface > scene.recipe.occlusion_tolerance_mm)
+      if (std::isfinite(surface) &&
+          camera.Depth(landmarks[m]) - surface > scene.recipe.occlusion_tolerance_mm)
         continue;  // hidden behind another part of the body
       detected[m] = Eigen::Vector3d(p.x() + nx, p.y() + ny, confidence);
     }
@@ -193,26 +204,30 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   scene.seed = recipe.seed;
   if (!recipe.motions.count(options.split))
     throw Error(recipe.path + ": no split '" + options.split + "'");
-  const std::string motion_path = options.motion.empty() ? recipe.motions[options.split] : options.motion;
+  const std::string motion_path =
+      options.motion.empty() ? recipe.motions[options.split] : options.motion;
 
   CharacterOptions character_options;
   character_options.landmarks_path = recipe.landmarks;
   scene.character = LoadCharacter(recipe.character, character_options);
   Character& character = scene.character;
   if (character.landmarks.Size() == 0)
-    throw Error(recipe.character + ": the synthetic studio needs a landmark file for the character");
+    throw Error(recipe.character +
+                ": the synthetic studio needs a landmark file for the character");
   if (character.vertex_rigidity.empty())
     character.vertex_rigidity.assign(character.mesh.NumVertices(), recipe.default_rigidity);
   const std::vector<Eigen::Vector3d> rest_landmarks = LandmarkRestPositions(character);
-  scene.graph = recipe.graph_mesh.empty()
-                    ? BuildEmbeddedGraphFromTemplate(character.mesh, recipe.graph_nodes,
-                                                     character.vertex_rigidity, recipe.seed, rest_landmarks)
-                    : BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadMesh(recipe.graph_mesh),
-                                                      character.vertex_rigidity, rest_landmarks);
+  scene.graph =
+      recipe.graph_mesh.empty()
+          ? BuildEmbeddedGraphFromTemplate(character.mesh, recipe.graph_nodes,
+                                           character.vertex_rigidity, recipe.seed, rest_landmarks)
+          : BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadMesh(recipe.graph_mesh),
+                                            character.vertex_rigidity, rest_landmarks);
   scene.motion = LoadMotion(motion_path, character, recipe);
   if (scene.motion.fps <= 0) scene.motion.fps = 25.0;
-  scene.frames = ParseFrameSelection(options.frames.empty() ? recipe.frames[options.split] : options.frames,
-                                     scene.motion.NumFrames());
+  scene.frames =
+      ParseFrameSelection(options.frames.empty() ? recipe.frames[options.split] : options.frames,
+                          scene.motion.NumFrames());
   const DeformationLayer layer(character, scene.graph);
 
   // Secondary motion from the motion's first frame, so a frame's deformation does not depend on
@@ -232,7 +247,8 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
     if (next < static_cast<int>(scene.frames.size()) && scene.frames[next] == f) {
       NodeDeformation d;
       d.euler = Eigen::VectorXd::Zero(3 * scene.graph.NumNodes());
-      d.translation = Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
+      d.translation =
+          Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
       scene.deformation[f] = d;
       for (const Eigen::Vector3d& v : skinned.vertices) volume.extend(v);
       ++next;
@@ -256,14 +272,16 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   }
   std::mt19937 light_rng(recipe.seed);
   std::uniform_real_distribution<double> angle(-0.6, 0.6);
-  scene.light_in_world = Eigen::Vector3d(std::sin(angle(light_rng)), -1.0, std::sin(angle(light_rng))).normalized();
+  scene.light_in_world =
+      Eigen::Vector3d(std::sin(angle(light_rng)), -1.0, std::sin(angle(light_rng))).normalized();
   if (!character.mesh.texture_path.empty() && fs::exists(character.mesh.texture_path)) {
     scene.texture = cv::imread(character.mesh.texture_path, cv::IMREAD_COLOR);
   } else {
     scene.part_colours = PartColours(character);
   }
   if (recipe.background != "green") {
-    for (const auto& entry : fs::directory_iterator(recipe.background)) scene.backgrounds.push_back(entry.path().string());
+    for (const auto& entry : fs::directory_iterator(recipe.background))
+      scene.backgrounds.push_back(entry.path().string());
     std::sort(scene.backgrounds.begin(), scene.backgrounds.end());
     if (scene.backgrounds.empty()) throw Error(recipe.background + ": expected background images");
   }
@@ -294,9 +312,10 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
     ComputeWorldFromJoint(character.skeleton, scene.motion.frames[f].data(), &world_from_joint);
     LandmarkPositions(character.skeleton, character.landmarks, world_from_joint, &points);
     NamedPoints& named = gt_landmarks[f];
-    for (int m = 0; m < character.landmarks.Size(); ++m) named.emplace_back(character.landmarks.landmarks[m].name, points[m]);
-    layer.Evaluate(world_from_joint, scene.deformation[f].euler.data(), scene.deformation[f].translation.data(),
-                   nullptr, false, &skinned);
+    for (int m = 0; m < character.landmarks.Size(); ++m)
+      named.emplace_back(character.landmarks.landmarks[m].name, points[m]);
+    layer.Evaluate(world_from_joint, scene.deformation[f].euler.data(),
+                   scene.deformation[f].translation.data(), nullptr, false, &skinned);
     gt_meshes.frame_ids.push_back(f);
     gt_meshes.frames.push_back(skinned.vertices);
   }
@@ -319,13 +338,16 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   }
   if (options.stop_after_frames >= 0 && static_cast<int>(todo.size()) > options.stop_after_frames)
     todo.resize(options.stop_after_frames);
-  const int threads = std::max(1, options.threads > 0 ? options.threads
-                                                      : static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads =
+      std::max(1, options.threads > 0 ? options.threads
+                                      : static_cast<int>(std::thread::hardware_concurrency()));
   std::atomic<int> next{0}, done{0};
   std::mutex mutex;
   std::exception_ptr failure;
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   double last_report = -1;
   auto worker = [&] {
     Rasterizer rasterizer;
@@ -354,8 +376,9 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
         const double rate = finished / std::max(t, 1e-9);
         const double eta = (todo.size() - finished) / std::max(rate, 1e-9);
         *progress << "synth: " << finished << "/" << todo.size() << " frames, "
-                  << static_cast<int>(rate * scene.rig.Size() * 10) / 10.0 << " camera-frames/s, ETA "
-                  << static_cast<int>(eta) << " s\n" << std::flush;
+                  << static_cast<int>(rate * scene.rig.Size() * 10) / 10.0
+                  << " camera-frames/s, ETA " << static_cast<int>(eta) << " s\n"
+                  << std::flush;
       }
     }
   };

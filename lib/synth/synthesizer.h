@@ -17,15 +17,15 @@
 namespace deepcap {
 
 struct SynthOptions {
-  std::string recipe;        // datasets/<name>.json
+  std::string recipe;  // datasets/<name>.json
   std::string split = "test";
-  std::string frames;        // overrides the split's frames (core/frame_selection.h)
-  std::string character;     // overrides the recipe's character
-  std::string motion;        // overrides the split's motion
-  int cameras = 0;           // 0: the recipe's
-  int64_t seed = -1;         // -1: the recipe's
-  std::string out;           // the sequence folder
-  int threads = 0;           // 0: hardware concurrency
+  std::string frames;          // overrides the split's frames (core/frame_selection.h)
+  std::string character;       // overrides the recipe's character
+  std::string motion;          // overrides the split's motion
+  int cameras = 0;             // 0: the recipe's
+  int64_t seed = -1;           // -1: the recipe's
+  std::string out;             // the sequence folder
+  int threads = 0;             // 0: hardware concurrency
   int stop_after_frames = -1;  // for tests of resuming: stop after rendering this many frames
 };
 

@@ -18,9 +18,9 @@ const std::string kDdc = std::string(DEEPCAP_SHARED_DIR) + "/data/ddc/";
 
 struct DdcFixture {
   Character character = LoadCharacter(kDdc + "ddc.character");
-  EmbeddedGraph graph = BuildEmbeddedGraphFromGraphMesh(
-      character.mesh, ReadObj(kDdc + "ddc_graph.obj"), character.vertex_rigidity,
-      LandmarkRestPositions(character));
+  EmbeddedGraph graph =
+      BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(kDdc + "ddc_graph.obj"),
+                                      character.vertex_rigidity, LandmarkRestPositions(character));
   Motion motion = ReadSkeletoolMotion(kDdc + "skeletoolToGTPose/poseAngles.motion",
                                       character.skeleton.NumDofs());
 };
@@ -68,7 +68,8 @@ void BM_VertexDqsDdc(benchmark::State& state) {
   std::vector<Eigen::Vector3d> out;
   for (auto _ : state) {
     ComputeBoneTransforms(f->character.skin, pose, rest, &bones);
-    SkinPoints(f->character.skin, bones, f->character.mesh.vertices, SkinningMethod::kDualQuaternion, &out);
+    SkinPoints(f->character.skin, bones, f->character.mesh.vertices,
+               SkinningMethod::kDualQuaternion, &out);
     benchmark::DoNotOptimize(out.data());
   }
 }

@@ -24,9 +24,9 @@ void BM_FrameEnergyAllTermsGradientAT(benchmark::State& state) {
     return;
   }
   const Character character = LoadCharacter(kDdc + "ddc.character");
-  const EmbeddedGraph graph = BuildEmbeddedGraphFromGraphMesh(
-      character.mesh, ReadObj(kDdc + "ddc_graph.obj"), character.vertex_rigidity,
-      LandmarkRestPositions(character));
+  const EmbeddedGraph graph =
+      BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(kDdc + "ddc_graph.obj"),
+                                      character.vertex_rigidity, LandmarkRestPositions(character));
   const Motion motion = ReadSkeletoolMotion(kDdc + "skeletoolToGTPose/poseAngles.motion",
                                             character.skeleton.NumDofs());
   // Ground truth: a pose with a random deformation; observations from it.

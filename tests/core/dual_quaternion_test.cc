@@ -60,11 +60,13 @@ TEST(DualQuaternion, BlendWithAntipodalityFix) {
 TEST(DualQuaternion, BlendOfTwoRotationsIsTheHalfwayRotation) {
   // Blending rotations by 0 and 90 degrees about z with equal weights gives 45 degrees.
   const RigidTransformd r0;
-  const RigidTransformd r90(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
-                            Eigen::Vector3d::Zero());
+  const RigidTransformd r90(
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+      Eigen::Vector3d::Zero());
   DualQuaternion<double> sum;
   sum.real.setZero();
-  const auto d0 = DualQuaternion<double>::FromRigid(r0), d90 = DualQuaternion<double>::FromRigid(r90);
+  const auto d0 = DualQuaternion<double>::FromRigid(r0),
+             d90 = DualQuaternion<double>::FromRigid(r90);
   AccumulateDualQuaternion(d0, 0.5, d0.real, &sum);
   AccumulateDualQuaternion(d90, 0.5, d0.real, &sum);
   sum.Normalize();

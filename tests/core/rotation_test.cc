@@ -50,8 +50,10 @@ TEST(Rotation, AxisAngleMatchesEigen) {
     EXPECT_LT((AxisAngleToRotationMatrix<double>(w) - expected).norm(), 1e-12);
     EXPECT_LT((RotationMatrixToAxisAngle(expected) - w).norm(), 1e-9);
   }
-  EXPECT_LT((AxisAngleToRotationMatrix<double>(Eigen::Vector3d::Zero()) -
-             Eigen::Matrix3d::Identity()).norm(), 1e-15);
+  EXPECT_LT(
+      (AxisAngleToRotationMatrix<double>(Eigen::Vector3d::Zero()) - Eigen::Matrix3d::Identity())
+          .norm(),
+      1e-15);
   // Near pi the inverse must still reproduce the rotation.
   const Eigen::Vector3d near_pi = Eigen::Vector3d(1, 2, 3).normalized() * (M_PI - 1e-9);
   const Eigen::Matrix3d r = AxisAngleToRotationMatrix<double>(near_pi);

@@ -62,14 +62,16 @@ TEST(AtomicFile, WritesAndLeavesNothingOnFailure) {
   const std::string path = (dir / "out.txt").string();
   WriteStringAtomically(path, "hello");
   EXPECT_EQ(ReadFileToString(path), "hello");
-  EXPECT_THROW(WriteFileAtomically(path, [](std::ostream& out) {
-                 out << "partial";
-                 throw Error("boom");
-               }),
+  EXPECT_THROW(WriteFileAtomically(path,
+                                   [](std::ostream& out) {
+                                     out << "partial";
+                                     throw Error("boom");
+                                   }),
                Error);
   EXPECT_EQ(ReadFileToString(path), "hello");  // the old file survives
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file();
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    files += entry.is_regular_file();
   EXPECT_EQ(files, 1);  // no temporary left behind
   EXPECT_THROW(ReadFileToString((dir / "missing.txt").string()), Error);
 }

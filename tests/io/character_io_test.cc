@@ -50,8 +50,8 @@ void ExpectLandmarksOnTemplate(const Character& character) {
     EXPECT_EQ(character.landmarks.landmarks[m].name, kDeepCapLandmarkNames[m]);
     const bool inside = InsideMesh(character.mesh, landmarks[m]);
     const double distance = DistanceToVertices(character.mesh, landmarks[m]);
-    EXPECT_TRUE(inside || distance <= 30.0)
-        << character.landmarks.landmarks[m].name << " is " << distance << " mm outside the template";
+    EXPECT_TRUE(inside || distance <= 30.0) << character.landmarks.landmarks[m].name << " is "
+                                            << distance << " mm outside the template";
   }
   int eval14 = 0;
   for (const Landmark& l : character.landmarks.landmarks) eval14 += l.in_eval14;
@@ -128,7 +128,8 @@ TEST_F(CharacterFileTest, BadCharacterFilesNameFileLineAndExpectation) {
     EXPECT_THAT(e.what(), HasSubstr("expected header"));
   }
   try {
-    LoadCharacter(Write("b.character", "skeletool character file v1.0\nskeleton\n x.skeleton\nbogus\n"));
+    LoadCharacter(
+        Write("b.character", "skeletool character file v1.0\nskeleton\n x.skeleton\nbogus\n"));
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("b.character:4"));

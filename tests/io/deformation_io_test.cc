@@ -36,7 +36,8 @@ TEST(DeformationIo, RoundTripIsExact) {
 
 TEST(DeformationIo, MissingArraysAreZeroAndBadInputIsNamed) {
   const DeformationSequence s = ParseDeformation(
-      "d.json", R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"3": {"T": [1, 2, 3]}}})");
+      "d.json",
+      R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"3": {"T": [1, 2, 3]}}})");
   EXPECT_EQ(s.frames.at(3).euler, Eigen::VectorXd::Zero(3));
   EXPECT_EQ(s.frames.at(3).translation, Eigen::Vector3d(1, 2, 3));
   auto error_of = [](const std::string& text, int nodes = -1) {
@@ -47,15 +48,19 @@ TEST(DeformationIo, MissingArraysAreZeroAndBadInputIsNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_THAT(error_of(R"({"format": "other", "nodes": 1, "frames": {}})"), HasSubstr("\"format\""));
-  EXPECT_THAT(error_of(R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"0": {"A": [1]}}})"),
-              HasSubstr("frame 0: expected \"A\" with 3 numbers, found 1"));
+  EXPECT_THAT(error_of(R"({"format": "other", "nodes": 1, "frames": {}})"),
+              HasSubstr("\"format\""));
+  EXPECT_THAT(
+      error_of(R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"0": {"A": [1]}}})"),
+      HasSubstr("frame 0: expected \"A\" with 3 numbers, found 1"));
   EXPECT_THAT(error_of(R"({"format": "deepcap deformation v1", "nodes": 2, "frames": {}})", 3),
               HasSubstr("expected 3 nodes"));
   EXPECT_THAT(error_of(R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"x": {}}})"),
               HasSubstr("integer frame key"));
-  EXPECT_THAT(error_of(R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"0": {"T": [1, "a", 3]}}})"),
-              HasSubstr("expected a number"));
+  EXPECT_THAT(
+      error_of(
+          R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"0": {"T": [1, "a", 3]}}})"),
+      HasSubstr("expected a number"));
 }
 
 }  // namespace

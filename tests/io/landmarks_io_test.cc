@@ -75,8 +75,9 @@ TEST(LandmarksIo, BadInputNamesTheProblem) {
               HasSubstr("\"offset\": [x, y, z]"));
   EXPECT_THAT(error_of(R"({"landmarks": [{"name": "x", "joint": "hip", "openpose": 30}]})"),
               HasSubstr("out of [0, 24]"));
-  EXPECT_THAT(error_of(R"({"landmarks": [{"name": "x", "joint": "hip"}, {"name": "x", "joint": "hip"}]})"),
-              HasSubstr("duplicate"));
+  EXPECT_THAT(
+      error_of(R"({"landmarks": [{"name": "x", "joint": "hip"}, {"name": "x", "joint": "hip"}]})"),
+      HasSubstr("duplicate"));
   EXPECT_THAT(error_of("{\"landmarks\": [\n{\"name\": }]}"), HasSubstr("l.json:2"));
   EXPECT_THAT(error_of(R"({"points": []})"), HasSubstr("\"landmarks\" array"));
 }
@@ -95,14 +96,15 @@ TEST(LandmarksIo, RestPositionBecomesAJointLocalOffset) {
   s.Finalize();
   const Eigen::VectorXd rest = Eigen::VectorXd::Constant(1, M_PI / 2);
   const LandmarkSet set = ParseLandmarks(
-      "l.json", R"({"landmarks": [{"name": "a", "joint": "knee", "rest_position": [410, 0, 5]}]})", s,
-      &rest);
+      "l.json", R"({"landmarks": [{"name": "a", "joint": "knee", "rest_position": [410, 0, 5]}]})",
+      s, &rest);
   // knee at rest: the hip turned 90 deg about z moves its -400 y offset to +400 x.
   EXPECT_LT((set.landmarks[0].offset - Eigen::Vector3d(0, -10, 5)).norm(), 1e-9);
-  EXPECT_THROW(ParseLandmarks("l.json",
-                              R"({"landmarks": [{"name": "a", "joint": "knee", "rest_position": [1, 2, 3]}]})",
-                              s),
-               Error);
+  EXPECT_THROW(
+      ParseLandmarks(
+          "l.json",
+          R"({"landmarks": [{"name": "a", "joint": "knee", "rest_position": [1, 2, 3]}]})", s),
+      Error);
 }
 
 }  // namespace

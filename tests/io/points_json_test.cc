@@ -13,7 +13,8 @@ using ::testing::HasSubstr;
 
 TEST(PointsJson, RoundTripIsExactAndKeepsOrder) {
   FramePoints points;
-  points[10] = {{"pelvis", Eigen::Vector3d(1.0 / 3, -2e-7, 1765.25)}, {"head", Eigen::Vector3d(0, 1, 2)}};
+  points[10] = {{"pelvis", Eigen::Vector3d(1.0 / 3, -2e-7, 1765.25)},
+                {"head", Eigen::Vector3d(0, 1, 2)}};
   points[2] = {{"pelvis", Eigen::Vector3d(-5, 6, 7)}};
   const std::string path = testing::TempDir("points_json") + "/p.json";
   WriteFramePoints(path, points);
@@ -36,10 +37,16 @@ TEST(PointsJson, RoundTripIsExactAndKeepsOrder) {
 }
 
 TEST(PointsJson, BadInput) {
-  EXPECT_THAT([] {
-    try { ParseFramePoints("p.json", R"({"x": {}})"); } catch (const Error& e) { return std::string(e.what()); }
-    return std::string();
-  }(), HasSubstr("integer frame key"));
+  EXPECT_THAT(
+      [] {
+        try {
+          ParseFramePoints("p.json", R"({"x": {}})");
+        } catch (const Error& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }(),
+      HasSubstr("integer frame key"));
   EXPECT_THROW(ParseFramePoints("p.json", R"({"1": {"a": [1, 2]}})"), Error);
   EXPECT_THROW(ParseFramePoints("p.json", R"({"1": {"a": [1, "b", 3]}})"), Error);
   EXPECT_THROW(ParseFramePoints("p.json", "[1, 2]"), Error);

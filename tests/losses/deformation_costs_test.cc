@@ -29,8 +29,8 @@ class DeformationCostsTest : public ::testing::Test {
     graph_ = new EmbeddedGraph(BuildEmbeddedGraphFromGraphMesh(
         character_->mesh, ReadObj(testing::DdcPath("ddc_graph.obj")), character_->vertex_rigidity,
         LandmarkRestPositions(*character_)));
-    const Motion motion = ReadSkeletoolMotion(testing::DdcPath("skeletoolToGTPose/poseAngles.motion"),
-                                              character_->skeleton.NumDofs());
+    const Motion motion = ReadSkeletoolMotion(
+        testing::DdcPath("skeletoolToGTPose/poseAngles.motion"), character_->skeleton.NumDofs());
     pose_ = new Eigen::VectorXd(motion.frames[500]);
     // Aim the ring at the posed body.
     FrameState probe(*character_, graph_, Rig());
@@ -197,7 +197,8 @@ TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) 
   for (int point = 0; point < 20; ++point) {
     Randomize(&rng, 0.2, 20.0, &state);
     const int m = point % character_->landmarks.Size();
-    const std::unique_ptr<ceres::CostFunction> kpg = MakeKeypointGraphCost(state, observations, m, 1.5, 0.5);
+    const std::unique_ptr<ceres::CostFunction> kpg =
+        MakeKeypointGraphCost(state, observations, m, 1.5, 0.5);
     const int g = graph_->landmark_node[m];
     const double* kpg_parameters[2] = {&state.node_euler[3 * g], &state.node_translation[3 * g]};
     const std::vector<const ceres::Manifold*> manifolds = NoManifolds(*kpg);
@@ -251,7 +252,7 @@ TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGrad
     }
     return total / count;
   };
-  EXPECT_LT(mean_pull(Observe(&truth)), 1.0);       // px: the contour is within a pixel
+  EXPECT_LT(mean_pull(Observe(&truth)), 1.0);        // px: the contour is within a pixel
   EXPECT_GT(mean_pull(Observe(&truth, 10.0)), 5.0);  // a shifted mask pulls
 
   // Cost decreases along the negative gradient (w.r.t. A and T) from a perturbed state.
@@ -281,7 +282,8 @@ TEST_F(DeformationCostsTest, FrameEnergyGradientMatchesFiniteDifferencesAndBatch
   const FrameObservations observations = Observe(&truth, 3.0);
   const unsigned terms = kKeypointGraphTerm | kArapTerm;  // smooth terms: exact finite differences
   auto make = [&](std::vector<double> euler) {
-    auto energy = std::make_unique<FrameEnergy>(*character_, graph_, *rig_, observations, LossWeights(), terms);
+    auto energy = std::make_unique<FrameEnergy>(*character_, graph_, *rig_, observations,
+                                                LossWeights(), terms);
     energy->state().dofs = truth.dofs;
     // Write into the state's storage: the problem's parameter blocks point at it.
     std::copy(euler.begin(), euler.end(), energy->state().node_euler.begin());
@@ -304,7 +306,8 @@ TEST_F(DeformationCostsTest, FrameEnergyGradientMatchesFiniteDifferencesAndBatch
     blocks[b][c] = saved - h;
     const double minus = energy->Evaluate(groups, nullptr);
     blocks[b][c] = saved;
-    EXPECT_NEAR(gradient[3 * b + c], (plus - minus) / (2 * h), 1e-5 * std::max(1.0, std::abs(gradient[3 * b + c])));
+    EXPECT_NEAR(gradient[3 * b + c], (plus - minus) / (2 * h),
+                1e-5 * std::max(1.0, std::abs(gradient[3 * b + c])));
   }
   // Two frames evaluated on two threads give the sequential answers.
   auto other = make(std::vector<double>(3 * graph_->NumNodes(), 0.02));

@@ -56,9 +56,9 @@ TEST(Kinematics, HandComputedTwoLinkArm) {
   std::vector<Eigen::Vector3d> markers;
   MarkerPositions(s, world_from_joint, &markers);
   // Total rotation 135 deg: the marker's +x offset points to (-sqrt(.5), sqrt(.5)).
-  EXPECT_LT((markers[0] - Eigen::Vector3d(102 - 10 * std::sqrt(0.5), 50 + 10 * std::sqrt(0.5), 0))
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (markers[0] - Eigen::Vector3d(102 - 10 * std::sqrt(0.5), 50 + 10 * std::sqrt(0.5), 0)).norm(),
+      1e-12);
   double params[3];
   ComputeJointParameters(s, dofs, params);
   EXPECT_DOUBLE_EQ(params[0], 2.0);
@@ -118,7 +118,8 @@ TEST(Kinematics, JetDerivativesMatchFiniteDifferences) {
           double jet_derivative = 0;
           for (int m = 0; m < 4; ++m)
             if (chosen[m] == chosen[k]) jet_derivative += jet_transforms[j].translation[a].v[m];
-          EXPECT_NEAR(jet_derivative / times, fd[a], tolerance) << "joint " << j << " dof " << chosen[k];
+          EXPECT_NEAR(jet_derivative / times, fd[a], tolerance)
+              << "joint " << j << " dof " << chosen[k];
         }
       }
     }
@@ -161,7 +162,8 @@ TEST(Kinematics, DdcBoneLengthsStayConstantOverTheCapturedMotion) {
       lengths.push_back((world_from_joint[j].translation - world_from_joint[p].translation).norm());
     }
     if (first.empty()) first = lengths;
-    for (size_t k = 0; k < lengths.size(); ++k) worst = std::max(worst, std::abs(lengths[k] - first[k]));
+    for (size_t k = 0; k < lengths.size(); ++k)
+      worst = std::max(worst, std::abs(lengths[k] - first[k]));
   }
   EXPECT_LT(worst, 1e-6);
 }

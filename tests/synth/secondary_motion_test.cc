@@ -41,10 +41,10 @@ TEST(SecondaryMotion, LooseNodesSwingMoreThanStiffOnesAndSettle) {
     loose = std::max(loose, std::abs(frame[0]));
     stiff = std::max(stiff, std::abs(frame[3]));
   }
-  EXPECT_GT(loose, 5.0);        // mm of lag when the motion starts and stops
-  EXPECT_LT(stiff, loose / 5);  // skin barely moves
+  EXPECT_GT(loose, 5.0);                  // mm of lag when the motion starts and stops
+  EXPECT_LT(stiff, loose / 5);            // skin barely moves
   EXPECT_LT(std::abs(t.back()[0]), 0.5);  // settled
-  EXPECT_EQ(t[10][0], 0.0);     // no motion, no offset
+  EXPECT_EQ(t[10][0], 0.0);               // no motion, no offset
 }
 
 TEST(SecondaryMotion, DeterministicForASeedAndOffWithZeroStrength) {
@@ -66,7 +66,8 @@ TEST(SecondaryMotion, OffsetsAreClampedAndInTheNodesCanonicalFrame) {
   const EmbeddedGraph graph = TwoNodes();
   SecondaryMotion simulation(graph, options, 50.0);
   // The nodes' skinning turns x into y: the canonical offset is the world lag turned back.
-  std::vector<RigidTransformd> skinning(2, RigidTransformd(RotationZ(M_PI / 2), Eigen::Vector3d::Zero()));
+  std::vector<RigidTransformd> skinning(
+      2, RigidTransformd(RotationZ(M_PI / 2), Eigen::Vector3d::Zero()));
   std::vector<double> t;
   for (int f = 0; f < 3; ++f) {
     const double x = 30.0 * f * f;

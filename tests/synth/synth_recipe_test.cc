@@ -41,14 +41,16 @@ TEST(SynthRecipe, ShippedRecipesReadWithPathsResolvedBesideThem) {
 
 TEST(SynthRecipe, BadRecipesNameTheProblem) {
   EXPECT_THAT(ErrorOf("{"), HasSubstr("expected valid JSON"));
-  EXPECT_THAT(ErrorOf(R"({"splits": {"test": {"motion": "m.motion"}}})"), HasSubstr("\"character\""));
+  EXPECT_THAT(ErrorOf(R"({"splits": {"test": {"motion": "m.motion"}}})"),
+              HasSubstr("\"character\""));
   EXPECT_THAT(ErrorOf(R"({"character": "c.character"})"), HasSubstr("\"splits\""));
   EXPECT_THAT(ErrorOf(R"({"character": "c", "splits": {"test": {"frames": "0:2"}}})"),
               HasSubstr("split 'test'"));
   EXPECT_THAT(ErrorOf(R"({"character": "c", "splits": {"t": {"motion": "m"}}, "seed": "x"})"),
               HasSubstr("\"seed\": expected a number"));
-  EXPECT_THAT(ErrorOf(R"({"character": "c", "splits": {"t": {"motion": "m"}}, "rig": {"cameras": 0}})"),
-              HasSubstr("at least 1"));
+  EXPECT_THAT(
+      ErrorOf(R"({"character": "c", "splits": {"t": {"motion": "m"}}, "rig": {"cameras": 0}})"),
+      HasSubstr("at least 1"));
 }
 
 }  // namespace

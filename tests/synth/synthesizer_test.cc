@@ -27,7 +27,8 @@ std::string WriteRecipe(const std::string& dir, double noise, double miss, doubl
       {"name", "test"},
       {"character", ddc + "ddc.character"},
       {"graph_mesh", ddc + "ddc_graph.obj"},
-      {"splits", {{"test", {{"motion", ddc + "skeletoolToGTPose/poseAngles.motion"}, {"frames", "40:44"}}}}},
+      {"splits",
+       {{"test", {{"motion", ddc + "skeletoolToGTPose/poseAngles.motion"}, {"frames", "40:44"}}}}},
       {"rig", {{"cameras", 3}}},
       {"keypoints", {{"noise_px", noise}, {"miss_rate", miss}, {"swap_rate", swap}}},
       {"seed", 3}};
@@ -54,7 +55,8 @@ TEST(Synthesizer, KeypointsAreProjectionsAndMasksAreTheGroundTruthMesh) {
   const Sequence sequence = Sequence::Open(options.out);
   const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
   const FramePoints gt = ReadFramePoints(options.out + "/gt/landmarks3d.json");
-  const MeshSequence meshes = ReadSkeletoolMeshes(options.out + "/gt/meshes.meshes", character.mesh.NumVertices());
+  const MeshSequence meshes =
+      ReadSkeletoolMeshes(options.out + "/gt/meshes.meshes", character.mesh.NumVertices());
   ASSERT_EQ(meshes.frames.size(), 4u);
   Rasterizer rasterizer;
   int detected = 0;

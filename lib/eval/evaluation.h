@@ -1,0 +1,56 @@
+// The evaluation harness behind `deepcap eval`: a prediction folder against a sequence's ground
+// truth with the protocol of DESIGN.md §5 (poses every 10th frame, surfaces every 100th).
+//
+// A prediction folder holds landmarks3d.json (io/points_json.h, world mm; the 17 evaluation
+// landmarks on every pose and surface frame) and, for surface metrics, either meshes.meshes
+// (Skeletool meshes with the sequence character's vertex order) or one <frame:06d>.ply/.obj per
+// frame. Without any meshes the surface metrics are absent (null), never invented.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/pose_metrics.h"
+#include "eval/surface_metrics.h"
+
+namespace deepcap {
+
+struct EvaluationOptions {
+  std::string dataset;       // sequence folder with gt/
+  std::string prediction;    // prediction folder
+  std::string input_camera;  // empty: the sequence's first camera
+  JointSet joints = JointSet::k14;
+  int pose_every = 10;      // every n-th of the sequence's frames (in its frame order)
+  int surface_every = 100;  // 0: no surface metrics
+};
+
+struct EvaluationReport {
+  std::string input_camera;
+  JointSet joints = JointSet::k14;
+  std::vector<PoseFrameMetrics> pose;
+  PoseSummary pose_summary;
+  std::vector<SurfaceFrameMetrics> surface;
+  std::optional<SurfaceSummary> surface_summary;  // absent without predicted meshes
+};
+
+// Throws Error naming the file, frame and landmark when the prediction misses what the protocol
+// needs or holds non-finite values.
+EvaluationReport RunEvaluation(const EvaluationOptions& options);
+
+// {"GLE_mm","PCK3D","AUC","MPJPE_PA_mm","AMVIoU","RVIoU","SVIoU","frames_pose","frames_surface",
+//  "joint_set","input_camera"}; absent or undefined values are null.
+nlohmann::json ReportToJson(const EvaluationReport& report);
+// A paper-style table, one row per report.
+std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
+                              const std::vector<std::string>& labels);
+// One row per evaluated frame: frame,GLE_mm,PCK3D,AUC,MPJPE_PA_mm,AMVIoU,RVIoU,SVIoU,IoU_<cam>...
+// (empty fields where a frame was not evaluated for that metric). Written atomically.
+void WritePerFrameCsv(const std::string& path, const EvaluationReport& report,
+                      const std::vector<std::string>& camera_names);
+// The 3DPCK-versus-threshold curve of each report as a PNG, written atomically.
+void WritePckPlot(const std::string& path, const std::vector<EvaluationReport>& reports,
+                  const std::vector<std::string>& labels);
+
+}  // namespace deepcap

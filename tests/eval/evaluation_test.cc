@@ -1,0 +1,209 @@
+#include "eval/evaluation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "core/error.h"
+#include "io/points_json.h"
+#include "io/skeletool_meshes.h"
+#include "synth/synthesizer.h"
+#include "test_data.h"
+
+namespace deepcap {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// A small DDC sequence (3 cameras, frames 40..43) rendered once for all tests.
+class EvaluationTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!fs::exists(testing::DdcPath("ddc.character"))) return;
+    dir_ = new std::string(testing::TempDir("eval_harness"));
+    const std::string ddc = testing::DdcPath("");
+    nlohmann::json recipe = {
+        {"name", "test"},
+        {"character", ddc + "ddc.character"},
+        {"graph_mesh", ddc + "ddc_graph.obj"},
+        {"splits",
+         {{"test",
+           {{"motion", ddc + "skeletoolToGTPose/poseAngles.motion"}, {"frames", "40:44"}}}}},
+        {"rig", {{"cameras", 3}}},
+        {"keypoints", {{"noise_px", 0.0}, {"miss_rate", 0.0}, {"swap_rate", 0.0}}},
+        {"seed", 3}};
+    std::ofstream(*dir_ + "/recipe.json") << recipe.dump(1);
+    SynthOptions options;
+    options.recipe = *dir_ + "/recipe.json";
+    options.out = *dir_ + "/seq";
+    RunSynth(options, nullptr);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override { DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character")); }
+
+  static std::string Sequence() { return *dir_ + "/seq"; }
+  // A prediction folder holding the ground truth moved by `offset` (mm).
+  static std::string GroundTruthPrediction(const std::string& name, const Eigen::Vector3d& offset,
+                                           bool meshes = true) {
+    const std::string out = *dir_ + "/" + name;
+    fs::create_directories(out);
+    FramePoints points = ReadFramePoints(Sequence() + "/gt/landmarks3d.json");
+    for (auto& [frame, named] : points) {
+      for (auto& [landmark, p] : named) p += offset;
+    }
+    WriteFramePoints(out + "/landmarks3d.json", points);
+    if (meshes) {
+      MeshSequence m = ReadSkeletoolMeshes(Sequence() + "/gt/meshes.meshes");
+      for (auto& frame : m.frames) {
+        for (auto& v : frame) v += offset;
+      }
+      WriteSkeletoolMeshes(out + "/meshes.meshes", m);
+    }
+    return out;
+  }
+  EvaluationOptions Options(const std::string& prediction) const {
+    EvaluationOptions options;
+    options.dataset = Sequence();
+    options.prediction = prediction;
+    options.pose_every = 1;
+    options.surface_every = 2;
+    return options;
+  }
+
+  static std::string* dir_;
+};
+std::string* EvaluationTest::dir_ = nullptr;
+
+TEST_F(EvaluationTest, GroundTruthScoresPerfectly) {
+  EvaluationOptions options = Options(GroundTruthPrediction("gt_pred", Eigen::Vector3d::Zero()));
+  options.joints = JointSet::k17;
+  const EvaluationReport report = RunEvaluation(options);
+  EXPECT_EQ(report.pose_summary.frames, 4);
+  EXPECT_NEAR(report.pose_summary.gle_mm, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(report.pose_summary.pck, 100.0);
+  EXPECT_NEAR(report.pose_summary.auc, 100.0 * 30 / 31, 1e-9);  // nothing is below 0 mm
+  EXPECT_NEAR(report.pose_summary.mpjpe_pa_mm, 0.0, 1e-6);
+  ASSERT_TRUE(report.surface_summary.has_value());
+  EXPECT_EQ(report.surface_summary->frames, 2);  // frames 40 and 42
+  EXPECT_DOUBLE_EQ(report.surface_summary->amv_iou, 100.0);
+  EXPECT_DOUBLE_EQ(report.surface_summary->rv_iou, 100.0);
+  EXPECT_DOUBLE_EQ(report.surface_summary->sv_iou, 100.0);
+  const nlohmann::json j = ReportToJson(report);
+  EXPECT_EQ(j["joint_set"], 17);
+  EXPECT_EQ(j["frames_pose"], 4);
+  EXPECT_EQ(j["frames_surface"], 2);
+  EXPECT_EQ(j["input_camera"], report.input_camera);
+  EXPECT_FALSE(report.input_camera.empty());
+  EXPECT_DOUBLE_EQ(j["PCK3D"].get<double>(), 100.0);
+
+  const std::string csv = *dir_ + "/frames.csv", png = *dir_ + "/pck.png";
+  WritePerFrameCsv(csv, report, {"a", "b", "c"});
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "frame,GLE_mm,PCK3D,AUC,MPJPE_PA_mm,AMVIoU,RVIoU,SVIoU,IoU_a,IoU_b,IoU_c");
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+  WritePckPlot(png, {report}, {"gt"});
+  EXPECT_GT(fs::file_size(png), 1000u);
+  EXPECT_THAT(FormatReportTable({report}, {"gt"}), HasSubstr("100.00"));
+}
+
+TEST_F(EvaluationTest, GlobalOffsetCountsOnlyInGle) {
+  const EvaluationReport report =
+      RunEvaluation(Options(GroundTruthPrediction("shifted", Eigen::Vector3d(30, 0, 40))));
+  EXPECT_NEAR(report.pose_summary.gle_mm, 50.0, 1e-9);
+  EXPECT_DOUBLE_EQ(report.pose_summary.pck, 100.0);
+  EXPECT_NEAR(report.pose_summary.mpjpe_pa_mm, 0.0, 1e-6);
+  ASSERT_TRUE(report.surface_summary.has_value());
+  EXPECT_DOUBLE_EQ(report.surface_summary->amv_iou, 100.0);  // the gt translation undoes it
+}
+
+TEST_F(EvaluationTest, NoMeshesGiveNullSurfaceMetrics) {
+  const EvaluationReport report =
+      RunEvaluation(Options(GroundTruthPrediction("no_meshes", Eigen::Vector3d::Zero(), false)));
+  EXPECT_FALSE(report.surface_summary.has_value());
+  const nlohmann::json j = ReportToJson(report);
+  EXPECT_TRUE(j["AMVIoU"].is_null());
+  EXPECT_TRUE(j["RVIoU"].is_null());
+  EXPECT_TRUE(j["SVIoU"].is_null());
+  EXPECT_EQ(j["frames_surface"], 0);
+  EXPECT_DOUBLE_EQ(j["PCK3D"].get<double>(), 100.0);
+}
+
+TEST_F(EvaluationTest, MissingFrameIsNamed) {
+  const std::string dir = GroundTruthPrediction("missing_frame", Eigen::Vector3d::Zero());
+  FramePoints points = ReadFramePoints(dir + "/landmarks3d.json");
+  points.erase(41);
+  WriteFramePoints(dir + "/landmarks3d.json", points);
+  try {
+    RunEvaluation(Options(dir));
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("landmarks3d.json"));
+    EXPECT_THAT(e.what(), HasSubstr("frame 41"));
+  }
+}
+
+TEST_F(EvaluationTest, MissingMeshFrameIsNamed) {
+  const std::string dir = GroundTruthPrediction("missing_mesh", Eigen::Vector3d::Zero());
+  MeshSequence m = ReadSkeletoolMeshes(dir + "/meshes.meshes");
+  m.frame_ids.erase(m.frame_ids.begin() + 2);  // frame 42
+  m.frames.erase(m.frames.begin() + 2);
+  WriteSkeletoolMeshes(dir + "/meshes.meshes", m);
+  try {
+    RunEvaluation(Options(dir));
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("meshes.meshes"));
+    EXPECT_THAT(e.what(), HasSubstr("frame 42"));
+  }
+}
+
+TEST_F(EvaluationTest, MissingAndNonFiniteLandmarksAreNamed) {
+  const std::string dir = GroundTruthPrediction("bad_landmark", Eigen::Vector3d::Zero());
+  FramePoints points = ReadFramePoints(dir + "/landmarks3d.json");
+  auto& named = points.at(42);
+  for (auto it = named.begin(); it != named.end(); ++it) {
+    if (it->first == "l_elbow") {
+      named.erase(it);
+      break;
+    }
+  }
+  WriteFramePoints(dir + "/landmarks3d.json", points);
+  try {
+    RunEvaluation(Options(dir));
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("frame 42"));
+    EXPECT_THAT(e.what(), HasSubstr("l_elbow"));
+  }
+  // JSON has no NaN: a NaN written by a predictor arrives as null, which is named too.
+  nlohmann::json json = nlohmann::json::parse(std::ifstream(Sequence() + "/gt/landmarks3d.json"));
+  json["43"]["r_ankle"][1] = std::numeric_limits<double>::quiet_NaN();
+  std::ofstream(dir + "/landmarks3d.json") << json.dump();
+  try {
+    RunEvaluation(Options(dir));
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("43"));
+    EXPECT_THAT(e.what(), HasSubstr("r_ankle"));
+  }
+}
+
+TEST_F(EvaluationTest, UnknownInputCameraIsAnError) {
+  EvaluationOptions options = Options(GroundTruthPrediction("cam", Eigen::Vector3d::Zero()));
+  options.input_camera = "no_such_camera";
+  EXPECT_THROW(RunEvaluation(options), Error);
+}
+
+}  // namespace
+}  // namespace deepcap
