@@ -11,7 +11,7 @@
 
 #include "core/error.h"
 #include "model/kinematics.h"
-#include "model/linear_blend_skinning.h"
+#include "layers/skinning.h"
 #include "test_data.h"
 
 namespace deepcap {
@@ -129,15 +129,17 @@ double MaxAnimationError(const std::string& path, double fps, const std::vector<
   const aiAnimation* animation = scene->mAnimations[0];
   const double ticks = animation->mTicksPerSecond > 0 ? animation->mTicksPerSecond : 25.0;
 
-  std::vector<RigidTransformd> rest, pose;
+  std::vector<RigidTransformd> rest, pose, bones;
   ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
+  for (RigidTransformd& r : rest) r = r.Inverse();
   double worst = 0.0;
   *max_motion_mm = 0.0;
   for (double fraction : at) {
     const int frame = static_cast<int>(std::lround(fraction * (motion.NumFrames() - 1)));
     ComputeWorldFromJoint(character.skeleton, motion.frames[frame].data(), &pose);
     std::vector<Eigen::Vector3d> posed;
-    LinearBlendSkinning(character.skin, pose, rest, character.mesh.vertices, &posed);
+    ComputeBoneTransforms(character.skin, pose, rest, &bones);
+    SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kLinearBlend, &posed);
     const std::vector<Eigen::Vector3d> expected =
         AssimpSkinnedVertices(scene, animation, frame / motion.fps * ticks, report.mm_per_unit);
     for (int i = 0; i < character.mesh.NumVertices(); ++i) {
