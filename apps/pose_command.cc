@@ -163,15 +163,20 @@ int RunPose() {
               character ? character->landmarks.Size() : 0, seconds * 1e3);
   // A short table of where the body is: the lowest and highest joint per frame.
   const size_t shown = std::min<size_t>(frames.size(), 5);
+  // The root's position: the first revolute joint, past the root's translation chain.
+  int root_joint = 0;
+  while (root_joint + 1 < skeleton.NumJoints() &&
+         skeleton.joints[root_joint].type == JointType::kPrismatic)
+    ++root_joint;
   std::printf("%8s %28s %10s %10s\n", "frame", "root (mm)", "min y", "max y");
   for (size_t i = 0; i < shown; ++i) {
     const NamedPoints& j = joints[frames[i]];
     double lo = 1e300, hi = -1e300;
-    for (const auto& [name, p] : j) {
-      lo = std::min(lo, p[1]);
-      hi = std::max(hi, p[1]);
+    for (size_t k = root_joint; k < j.size(); ++k) {  // the translation chain is not the body
+      lo = std::min(lo, j[k].second[1]);
+      hi = std::max(hi, j[k].second[1]);
     }
-    const Eigen::Vector3d& root = j.front().second;
+    const Eigen::Vector3d& root = j[root_joint].second;
     std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", frames[i], root[0], root[1], root[2], lo,
                 hi);
   }
