@@ -23,6 +23,7 @@ int RunInfo();
 int RunPose();
 int RunBuildGraph();
 int RunSynth();
+int RunEval();
 
 // The character named by --character (with --landmarks and --marker_convention).
 Character LoadCharacterFromFlags();

@@ -28,6 +28,9 @@ const Command kCommands[] = {
      "pose a character or BVH skeleton through a motion; write joints, markers, landmarks, meshes"},
     {"synth", RunSynth,
      "render a synthetic multi-view studio sequence from a recipe (datasets/*.json)"},
+    {"eval", RunEval,
+     "score a prediction (3D landmarks, meshes) against a sequence's ground truth (GLE, 3DPCK, "
+     "AUC, MPJPE, IoU)"},
     {"build-graph", RunBuildGraph,
      "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},
 };

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -22,9 +24,11 @@ inline std::string SourcePath(const std::string& relative) {
   return std::string(DEEPCAP_SOURCE_DIR) + "/" + relative;
 }
 
-// A fresh temporary directory for a test's outputs.
+// A fresh temporary directory for a test's outputs, private to this process: ctest runs the
+// tests of one program as parallel processes.
 inline std::string TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("deepcap_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("deepcap_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

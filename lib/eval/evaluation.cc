@@ -145,8 +145,8 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options) {
 
   for (size_t i = 0; i < info.frames.size(); i += options.pose_every) {
     const int frame = info.frames[i];
-    const EvalJoints p = GatherEvalJoints(FrameOf(predicted, frame, pred_source), frame,
-                                          pred_source);
+    const EvalJoints p =
+        GatherEvalJoints(FrameOf(predicted, frame, pred_source), frame, pred_source);
     const EvalJoints g = GatherEvalJoints(FrameOf(gt, frame, gt_source), frame, gt_source);
     report.pose.push_back(EvaluatePoseFrame(frame, p, g, options.joints));
   }
@@ -161,8 +161,8 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options) {
       std::vector<cv::Mat> masks(sequence.NumCameras());
       for (size_t i = 0; i < info.frames.size(); i += options.surface_every) {
         const int frame = info.frames[i];
-        const EvalJoints p = GatherEvalJoints(FrameOf(predicted, frame, pred_source), frame,
-                                              pred_source);
+        const EvalJoints p =
+            GatherEvalJoints(FrameOf(predicted, frame, pred_source), frame, pred_source);
         const EvalJoints g = GatherEvalJoints(FrameOf(gt, frame, gt_source), frame, gt_source);
         surfaces.Get(frame, &faces, &vertices);
         for (int c = 0; c < sequence.NumCameras(); ++c) masks[c] = sequence.ReadMask(c, frame);
@@ -203,8 +203,8 @@ std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
   std::ostringstream out;
   char header[256];
   std::snprintf(header, sizeof(header), "%-*s %8s %8s %8s %12s %8s %8s %8s\n",
-                static_cast<int>(label_width), "Method", "GLE(mm)", "3DPCK", "AUC",
-                "MPJPE-PA(mm)", "AMVIoU", "RVIoU", "SVIoU");
+                static_cast<int>(label_width), "Method", "GLE(mm)", "3DPCK", "AUC", "MPJPE-PA(mm)",
+                "AMVIoU", "RVIoU", "SVIoU");
   out << header;
   for (size_t i = 0; i < reports.size(); ++i) {
     const EvaluationReport& r = reports[i];
@@ -214,14 +214,12 @@ std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
     std::snprintf(label, sizeof(label), "%-*s", static_cast<int>(label_width),
                   i < labels.size() ? labels[i].c_str() : "");
     out << label << ' ' << Cell(r.pose_summary.gle_mm, 8) << ' ' << Cell(r.pose_summary.pck, 8)
-        << ' ' << Cell(r.pose_summary.auc, 8) << ' ' << Cell(r.pose_summary.mpjpe_pa_mm, 12)
-        << ' ' << Cell(s.amv_iou, 8) << ' ' << Cell(s.rv_iou, 8) << ' ' << Cell(s.sv_iou, 8)
-        << '\n';
+        << ' ' << Cell(r.pose_summary.auc, 8) << ' ' << Cell(r.pose_summary.mpjpe_pa_mm, 12) << ' '
+        << Cell(s.amv_iou, 8) << ' ' << Cell(s.rv_iou, 8) << ' ' << Cell(s.sv_iou, 8) << '\n';
   }
   if (!reports.empty()) {
     out << "(" << NumJoints(reports[0].joints) << " joints, " << reports[0].pose_summary.frames
-        << " pose frames, "
-        << (reports[0].surface_summary ? reports[0].surface_summary->frames : 0)
+        << " pose frames, " << (reports[0].surface_summary ? reports[0].surface_summary->frames : 0)
         << " surface frames, input camera " << reports[0].input_camera << ")\n";
   }
   return out.str();
@@ -269,7 +267,7 @@ void WritePerFrameCsv(const std::string& path, const EvaluationReport& report,
 
 void WritePckPlot(const std::string& path, const std::vector<EvaluationReport>& reports,
                   const std::vector<std::string>& labels) {
-  const int width = 640, height = 480, left = 70, right = 20, top = 20, bottom = 60;
+  const int width = 640, height = 480, left = 70, right = 20, top = 40, bottom = 60;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const auto& thresholds = PckThresholds();
   auto to_pixel = [&](double threshold, double pck) {
@@ -291,16 +289,16 @@ void WritePckPlot(const std::string& path, const std::vector<EvaluationReport>& 
   cv::rectangle(image, to_pixel(0, 100), to_pixel(thresholds.back(), 0), black, 1);
   cv::putText(image, "threshold (mm)", cv::Point(width / 2 - 50, height - 15),
               cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  cv::putText(image, "3DPCK (%)", cv::Point(5, top + 12), cv::FONT_HERSHEY_SIMPLEX, 0.45, black,
-              1, cv::LINE_AA);
-  const cv::Scalar colours[] = {{200, 60, 30}, {30, 30, 220}, {40, 160, 40},
+  cv::putText(image, "3DPCK (%)", cv::Point(5, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+              cv::LINE_AA);
+  const cv::Scalar colours[] = {{200, 60, 30},  {30, 30, 220}, {40, 160, 40},
                                 {160, 40, 160}, {0, 140, 220}, {90, 90, 90}};
   for (size_t r = 0; r < reports.size(); ++r) {
     const cv::Scalar colour = colours[r % 6];
     const std::vector<double>& curve = reports[r].pose_summary.pck_curve;
     for (size_t i = 1; i < curve.size() && i < thresholds.size(); ++i) {
-      cv::line(image, to_pixel(thresholds[i - 1], curve[i - 1]),
-               to_pixel(thresholds[i], curve[i]), colour, 2, cv::LINE_AA);
+      cv::line(image, to_pixel(thresholds[i - 1], curve[i - 1]), to_pixel(thresholds[i], curve[i]),
+               colour, 2, cv::LINE_AA);
     }
     const cv::Point legend(left + 300, height - bottom - 20 - 20 * static_cast<int>(r));
     cv::line(image, legend, legend + cv::Point(25, 0), colour, 2, cv::LINE_AA);

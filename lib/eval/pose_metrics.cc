@@ -9,16 +9,16 @@ namespace deepcap {
 
 const std::array<std::string, kNumEvalJoints>& EvalJointNames() {
   static const std::array<std::string, kNumEvalJoints> names = {
-      "head_top", "neck",   "r_shoulder", "r_elbow", "r_wrist", "l_shoulder",
-      "l_elbow",  "l_wrist", "r_hip",     "r_knee",  "r_ankle", "l_hip",
-      "l_knee",   "l_ankle", "pelvis",    "spine",   "head"};
+      "head_top", "neck",    "r_shoulder", "r_elbow", "r_wrist", "l_shoulder",
+      "l_elbow",  "l_wrist", "r_hip",      "r_knee",  "r_ankle", "l_hip",
+      "l_knee",   "l_ankle", "pelvis",     "spine",   "head"};
   return names;
 }
 
 const std::array<int, kNumEvalJoints>& EvalJointParents() {
   // head_top<-head, neck<-spine, shoulders<-neck, elbows<-shoulders, wrists<-elbows,
   // hips<-pelvis, knees<-hips, ankles<-knees, spine<-pelvis, head<-neck.
-  static const std::array<int, kNumEvalJoints> parents = {16, 15, 1,  2,  3,  1, 5, 6, 14,
+  static const std::array<int, kNumEvalJoints> parents = {16, 15, 1,  2,  3,  1,  5,  6, 14,
                                                           8,  9,  14, 11, 12, -1, 14, 1};
   return parents;
 }
@@ -47,8 +47,8 @@ EvalJoints GatherEvalJoints(const NamedPoints& points, int frame, const std::str
       break;
     }
     if (!found) {
-      throw Error(source + ": frame " + std::to_string(frame) + ": expected landmark '" +
-                  names[j] + "'");
+      throw Error(source + ": frame " + std::to_string(frame) + ": expected landmark '" + names[j] +
+                  "'");
     }
   }
   return joints;
@@ -95,7 +95,8 @@ EvalJoints RescaleToGroundTruth(const EvalJoints& predicted, const EvalJoints& g
       const Eigen::Vector3d bone = predicted[j] - predicted[p];
       const double norm = bone.norm();
       const double length = (ground_truth[j] - ground_truth[p]).norm();
-      rescaled[j] = rescaled[p] + (norm > 0.0 ? (length / norm) * bone : Eigen::Vector3d::Zero());
+      rescaled[j] = rescaled[p];
+      if (norm > 0.0) rescaled[j] += (length / norm) * bone;
       done[j] = true;
     }
     if (all) break;

@@ -46,12 +46,12 @@ EvalJoints RescaleToGroundTruth(const EvalJoints& predicted, const EvalJoints& g
 
 struct PoseFrameMetrics {
   int frame = 0;
-  double gle_mm = 0;       // |predicted pelvis - gt pelvis|, world, no alignment
-  double pck = 0;          // %, root-aligned and bone-rescaled, < 150 mm
-  double auc = 0;          // %, same errors
-  double mpjpe_pa_mm = 0;  // mean error after similarity Procrustes of the RAW prediction
-  std::vector<double> errors_mm;    // per joint of the set: root-aligned, rescaled
-  std::vector<double> pck_curve;    // % per PckThresholds()
+  double gle_mm = 0;              // |predicted pelvis - gt pelvis|, world, no alignment
+  double pck = 0;                 // %, root-aligned and bone-rescaled, < 150 mm
+  double auc = 0;                 // %, same errors
+  double mpjpe_pa_mm = 0;         // mean error after similarity Procrustes of the RAW prediction
+  std::vector<double> errors_mm;  // per joint of the set: root-aligned, rescaled
+  std::vector<double> pck_curve;  // % per PckThresholds()
 };
 
 // MPJPE uses the raw (not bone-rescaled) prediction: Procrustes already removes the global scale,

@@ -1,5 +1,6 @@
 #include "eval/procrustes.h"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <string>
 

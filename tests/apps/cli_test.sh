@@ -82,6 +82,21 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
   check "synth unknown split" fails_with "no split 'nope'" "$bin" synth \
     --recipe="$here/datasets/cmu_bcn_studio.json" --split=nope --out="$tmp/seq3"
+  # The ground truth scored as a prediction is perfect (AUC 100 x 30/31: nothing is below 0 mm).
+  mkdir -p "$tmp/pred" "$tmp/empty"
+  cp "$tmp/seq/gt/landmarks3d.json" "$tmp/seq/gt/meshes.meshes" "$tmp/pred/"
+  "$bin" eval --dataset="$tmp/seq" --prediction="$tmp/pred" --pose_every=1 --surface_every=1 \
+    --joints=17 --out="$tmp/eval.json" --csv="$tmp/eval.csv" --plot="$tmp/eval.png" > /dev/null
+  check "eval pck" [ "$(json_value "$tmp/eval.json" "['PCK3D']")" = 100.0 ]
+  check "eval auc" [ "$(json_value "$tmp/eval.json" "['AUC'].__round__(6)")" = 96.774194 ]
+  check "eval amviou" [ "$(json_value "$tmp/eval.json" "['AMVIoU']")" = 100.0 ]
+  check "eval frames" [ "$(json_value "$tmp/eval.json" "['frames_pose']")" = 3 ]
+  check "eval csv and plot" [ "$(wc -l < "$tmp/eval.csv")" -eq 4 ] && [ -s "$tmp/eval.png" ]
+  "$bin" eval --dataset="$tmp/seq" --compare="$tmp/pred,$tmp/pred" --labels=A,B \
+    --pose_every=1 --surface_every=1 > "$tmp/compare.txt"
+  check "eval compare" grep -q "^B .* 100.00 " "$tmp/compare.txt"
+  check "eval needs landmarks" fails_with "landmarks3d.json" "$bin" eval --dataset="$tmp/seq" \
+    --prediction="$tmp/empty" --out="$tmp/eval2.json"
 fi
 
 check "missing character" fails_with "not found" "$bin" info --character="$tmp/none.character"

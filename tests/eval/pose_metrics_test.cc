@@ -16,23 +16,23 @@ using ::testing::HasSubstr;
 // A T-pose-like skeleton in mm, pelvis at (0, 1000, 0).
 EvalJoints GroundTruth() {
   EvalJoints j;
-  j[14] = {0, 1000, 0};      // pelvis
-  j[15] = {0, 1250, 0};      // spine
-  j[1] = {0, 1500, 0};       // neck
-  j[16] = {0, 1600, 0};      // head
-  j[0] = {0, 1750, 0};       // head_top
-  j[2] = {-200, 1450, 0};    // r_shoulder
-  j[3] = {-450, 1450, 0};    // r_elbow
-  j[4] = {-700, 1450, 0};    // r_wrist
-  j[5] = {200, 1450, 0};     // l_shoulder
-  j[6] = {450, 1450, 0};     // l_elbow
-  j[7] = {700, 1450, 0};     // l_wrist
-  j[8] = {-100, 950, 0};     // r_hip
-  j[9] = {-100, 500, 0};     // r_knee
-  j[10] = {-100, 80, 0};     // r_ankle
-  j[11] = {100, 950, 0};     // l_hip
-  j[12] = {100, 500, 0};     // l_knee
-  j[13] = {100, 80, 0};      // l_ankle
+  j[14] = {0, 1000, 0};    // pelvis
+  j[15] = {0, 1250, 0};    // spine
+  j[1] = {0, 1500, 0};     // neck
+  j[16] = {0, 1600, 0};    // head
+  j[0] = {0, 1750, 0};     // head_top
+  j[2] = {-200, 1450, 0};  // r_shoulder
+  j[3] = {-450, 1450, 0};  // r_elbow
+  j[4] = {-700, 1450, 0};  // r_wrist
+  j[5] = {200, 1450, 0};   // l_shoulder
+  j[6] = {450, 1450, 0};   // l_elbow
+  j[7] = {700, 1450, 0};   // l_wrist
+  j[8] = {-100, 950, 0};   // r_hip
+  j[9] = {-100, 500, 0};   // r_knee
+  j[10] = {-100, 80, 0};   // r_ankle
+  j[11] = {100, 950, 0};   // l_hip
+  j[12] = {100, 500, 0};   // l_knee
+  j[13] = {100, 80, 0};    // l_ankle
   return j;
 }
 
