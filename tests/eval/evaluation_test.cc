@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "io/points_json.h"
 #include "io/skeletool_meshes.h"
+#include "small_ddc_recipe.h"
 #include "synth/synthesizer.h"
 #include "test_data.h"
 
@@ -25,20 +26,8 @@ class EvaluationTest : public ::testing::Test {
   static void SetUpTestSuite() {
     if (!fs::exists(testing::DdcPath("ddc.character"))) return;
     dir_ = new std::string(testing::TempDir("eval_harness"));
-    const std::string ddc = testing::DdcPath("");
-    nlohmann::json recipe = {
-        {"name", "test"},
-        {"character", ddc + "ddc.character"},
-        {"graph_mesh", ddc + "ddc_graph.obj"},
-        {"splits",
-         {{"test",
-           {{"motion", ddc + "skeletoolToGTPose/poseAngles.motion"}, {"frames", "40:44"}}}}},
-        {"rig", {{"cameras", 3}}},
-        {"keypoints", {{"noise_px", 0.0}, {"miss_rate", 0.0}, {"swap_rate", 0.0}}},
-        {"seed", 3}};
-    std::ofstream(*dir_ + "/recipe.json") << recipe.dump(1);
     SynthOptions options;
-    options.recipe = *dir_ + "/recipe.json";
+    options.recipe = testing::WriteSmallDdcRecipe(*dir_);
     options.out = *dir_ + "/seq";
     RunSynth(options, nullptr);
   }

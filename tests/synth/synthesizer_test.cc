@@ -13,29 +13,13 @@
 #include "io/sequence.h"
 #include "io/skeletool_meshes.h"
 #include "render/rasterizer.h"
+#include "small_ddc_recipe.h"
 #include "test_data.h"
 
 namespace deepcap {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A small DDC recipe: 3 cameras, noise-free detections unless asked.
-std::string WriteRecipe(const std::string& dir, double noise, double miss, double swap) {
-  const std::string ddc = testing::DdcPath("");
-  nlohmann::json recipe = {
-      {"name", "test"},
-      {"character", ddc + "ddc.character"},
-      {"graph_mesh", ddc + "ddc_graph.obj"},
-      {"splits",
-       {{"test", {{"motion", ddc + "skeletoolToGTPose/poseAngles.motion"}, {"frames", "40:44"}}}}},
-      {"rig", {{"cameras", 3}}},
-      {"keypoints", {{"noise_px", noise}, {"miss_rate", miss}, {"swap_rate", swap}}},
-      {"seed", 3}};
-  const std::string path = dir + "/recipe.json";
-  std::ofstream(path) << recipe.dump(1);
-  return path;
-}
 
 std::string ReadAll(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -46,7 +30,7 @@ TEST(Synthesizer, KeypointsAreProjectionsAndMasksAreTheGroundTruthMesh) {
   DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
   const std::string dir = testing::TempDir("synth_exact");
   SynthOptions options;
-  options.recipe = WriteRecipe(dir, 0.0, 0.0, 0.0);
+  options.recipe = testing::WriteSmallDdcRecipe(dir);
   options.out = dir + "/seq";
   const SynthStats stats = RunSynth(options, nullptr);
   EXPECT_EQ(stats.frames, 4);
@@ -93,7 +77,7 @@ TEST(Synthesizer, ResumedRunEqualsAnUninterruptedOne) {
   DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
   const std::string dir = testing::TempDir("synth_resume");
   SynthOptions options;
-  options.recipe = WriteRecipe(dir, 3.0, 0.02, 0.01);
+  options.recipe = testing::WriteSmallDdcRecipe(dir, 3.0, 0.02, 0.01);
   options.out = dir + "/whole";
   RunSynth(options, nullptr);
   options.out = dir + "/resumed";
