@@ -27,7 +27,7 @@
 
 DEFINE_string(motion, "",
               "motion: a Skeletool .motion, a .bvh, or the character's own assimp file");
-DEFINE_string(frames, "", "frames to pose: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
+DEFINE_string(frames, "", "frames to pose by index: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
 DEFINE_string(joints_out, "", "write joint positions (JSON)");
 DEFINE_string(markers_out, "", "write marker positions (JSON)");
 DEFINE_string(landmarks_out, "", "write landmark positions (JSON)");
@@ -109,23 +109,25 @@ int RunPose() {
   const auto start = std::chrono::steady_clock::now();
   for (int f : frames) {
     ComputeWorldFromJoint(skeleton, motion.frames[f].data(), &world_from_joint);
-    NamedPoints& j = joints[f];
+    // Outputs are keyed by the motion's own frame numbers (its indices when it has none).
+    const int id = f < static_cast<int>(motion.frame_ids.size()) ? motion.frame_ids[f] : f;
+    NamedPoints& j = joints[id];
     for (int k = 0; k < skeleton.NumJoints(); ++k)
       j.emplace_back(skeleton.joints[k].name, world_from_joint[k].translation);
     MarkerPositions(skeleton, world_from_joint, &points);
-    NamedPoints& m = markers[f];
+    NamedPoints& m = markers[id];
     for (int k = 0; k < skeleton.NumMarkers(); ++k)
       m.emplace_back(skeleton.markers[k].name, points[k]);
     if (character) {
       LandmarkPositions(skeleton, character->landmarks, world_from_joint, &points);
-      NamedPoints& l = landmarks[f];
+      NamedPoints& l = landmarks[id];
       for (int k = 0; k < character->landmarks.Size(); ++k)
         l.emplace_back(character->landmarks.landmarks[k].name, points[k]);
     }
     if (!want_meshes) continue;
     Mesh posed = character->mesh;
     if (layer) {
-      const auto it = deformation.frames.find(f);
+      const auto it = deformation.frames.find(id);
       const bool has = it != deformation.frames.end();
       layer->Evaluate(world_from_joint, has ? it->second.euler.data() : nullptr,
                       has ? it->second.translation.data() : nullptr, nullptr, false, &deformed);
@@ -140,11 +142,11 @@ int RunPose() {
     }
     if (!FLAGS_mesh_out.empty()) {
       char name[32];
-      std::snprintf(name, sizeof(name), "%06d.%s", f, FLAGS_mesh_format.c_str());
+      std::snprintf(name, sizeof(name), "%06d.%s", id, FLAGS_mesh_format.c_str());
       WriteMesh((std::filesystem::path(FLAGS_mesh_out) / name).string(), posed);
     }
     if (!FLAGS_meshes_out.empty()) {
-      meshes.frame_ids.push_back(f);
+      meshes.frame_ids.push_back(id);
       meshes.frames.push_back(std::move(posed.vertices));
     }
   }
@@ -170,14 +172,15 @@ int RunPose() {
     ++root_joint;
   std::printf("%8s %28s %10s %10s\n", "frame", "root (mm)", "min y", "max y");
   for (size_t i = 0; i < shown; ++i) {
-    const NamedPoints& j = joints[frames[i]];
+    const int id = frames[i] < static_cast<int>(motion.frame_ids.size()) ? motion.frame_ids[frames[i]] : frames[i];
+    const NamedPoints& j = joints[id];
     double lo = 1e300, hi = -1e300;
     for (size_t k = root_joint; k < j.size(); ++k) {  // the translation chain is not the body
       lo = std::min(lo, j[k].second[1]);
       hi = std::max(hi, j[k].second[1]);
     }
     const Eigen::Vector3d& root = j[root_joint].second;
-    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", frames[i], root[0], root[1], root[2], lo,
+    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", id, root[0], root[1], root[2], lo,
                 hi);
   }
   return 0;
