@@ -23,6 +23,8 @@ int RunInfo();
 int RunPose();
 int RunBuildGraph();
 int RunSynth();
+int RunMvbl();
+int RunMerge();
 int RunEval();
 
 // The character named by --character (with --landmarks and --marker_convention).

@@ -27,7 +27,8 @@
 
 DEFINE_string(motion, "",
               "motion: a Skeletool .motion, a .bvh, or the character's own assimp file");
-DEFINE_string(frames, "", "frames to pose by index: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
+DEFINE_string(frames, "",
+              "frames to pose by index: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
 DEFINE_string(joints_out, "", "write joint positions (JSON)");
 DEFINE_string(markers_out, "", "write marker positions (JSON)");
 DEFINE_string(landmarks_out, "", "write landmark positions (JSON)");
@@ -172,7 +173,9 @@ int RunPose() {
     ++root_joint;
   std::printf("%8s %28s %10s %10s\n", "frame", "root (mm)", "min y", "max y");
   for (size_t i = 0; i < shown; ++i) {
-    const int id = frames[i] < static_cast<int>(motion.frame_ids.size()) ? motion.frame_ids[frames[i]] : frames[i];
+    const int id = frames[i] < static_cast<int>(motion.frame_ids.size())
+                       ? motion.frame_ids[frames[i]]
+                       : frames[i];
     const NamedPoints& j = joints[id];
     double lo = 1e300, hi = -1e300;
     for (size_t k = root_joint; k < j.size(); ++k) {  // the translation chain is not the body
@@ -180,8 +183,7 @@ int RunPose() {
       hi = std::max(hi, j[k].second[1]);
     }
     const Eigen::Vector3d& root = j[root_joint].second;
-    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", id, root[0], root[1], root[2], lo,
-                hi);
+    std::printf("%8d %9.1f %9.1f %9.1f %10.1f %10.1f\n", id, root[0], root[1], root[2], lo, hi);
   }
   return 0;
 }

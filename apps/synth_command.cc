@@ -7,11 +7,15 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "core/text_file.h"
 #include "synth/synthesizer.h"
 
 DEFINE_string(recipe, "", "synthetic studio recipe (datasets/*.json)");
 DEFINE_string(split, "test", "the recipe's split to render (e.g. train or test)");
-DEFINE_int32(cameras, 0, "number of cameras (0: the recipe's)");
+// One flag for two commands: synth takes a count, mvbl a list of camera names.
+DEFINE_string(
+    cameras, "",
+    "synth: number of cameras (default: the recipe's); mvbl: camera names, comma-separated");
 DEFINE_int64(seed, -1, "random seed (-1: the recipe's)");
 DEFINE_int32(threads, 0, "worker threads (0: all cores)");
 DECLARE_string(motion);
@@ -28,7 +32,13 @@ int RunSynth() {
   options.frames = FLAGS_frames;
   options.character = FLAGS_character;
   options.motion = FLAGS_motion;
-  options.cameras = FLAGS_cameras;
+  if (!FLAGS_cameras.empty()) {
+    int count = 0;
+    if (!ParseInt(FLAGS_cameras, &count) || count < 1)
+      throw Error("--cameras: expected a positive number of cameras, found '" + FLAGS_cameras +
+                  "'");
+    options.cameras = count;
+  }
   options.seed = FLAGS_seed;
   options.out = FLAGS_out;
   options.threads = FLAGS_threads;

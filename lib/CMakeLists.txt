@@ -23,6 +23,7 @@ deepcap_layer(layers DEPS deepcap_io Ceres::ceres)
 deepcap_layer(render DEPS deepcap_layers opencv_core opencv_imgproc opencv_imgcodecs)
 deepcap_layer(losses DEPS deepcap_render Ceres::ceres)
 deepcap_layer(synth DEPS deepcap_render)
+deepcap_layer(solve DEPS deepcap_losses)
 deepcap_layer(eval DEPS deepcap_render)
 # Lets readers find the project's own data (default landmark files) from any working directory.
 target_compile_definitions(deepcap_io PRIVATE DEEPCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

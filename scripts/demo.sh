@@ -22,13 +22,14 @@ echo "== deepcap pose (CMU 01_01.bvh, its own skeleton) =="
 echo "== deepcap synth (cmu_bcn_studio, 20 test frames, 14 cameras) =="
 rm -rf "$out/cmu_bcn_test"
 "$bin" synth --recipe=datasets/cmu_bcn_studio.json --split=test --frames=0:200:10 --out="$out/cmu_bcn_test"
-echo "== deepcap eval (ground truth vs the skinned-only surface of the true pose) =="
 seq="$out/cmu_bcn_test"
-mkdir -p "$out/pred_gt" "$out/pred_skinned"
-cp "$seq/gt/landmarks3d.json" "$seq/gt/meshes.meshes" "$out/pred_gt/"
+echo "== deepcap mvbl (pose and deformation stages) =="
+"$bin" mvbl --dataset="$seq" --out="$out/mvbl"
+echo "== deepcap eval: MVBL against the skinned-only surface of the true pose =="
+mkdir -p "$out/skinned"
 "$bin" pose --character="$bcn" --motion="$seq/gt/motion.motion" \
-  --landmarks_out="$out/pred_skinned/landmarks3d.json" --meshes_out="$out/pred_skinned/meshes.meshes" > /dev/null
-"$bin" eval --dataset="$seq" --compare="$out/pred_gt,$out/pred_skinned" --labels=ground-truth,skinned-only \
+  --landmarks_out="$out/skinned/landmarks3d.json" --meshes_out="$out/skinned/meshes.meshes" > /dev/null
+"$bin" eval --dataset="$seq" --compare="$out/mvbl,$out/skinned" --labels=MVBL,true-pose-skinned \
   --pose_every=1 --surface_every=5
 
 ddc=../shared/data/ddc

@@ -79,6 +79,13 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
     --out="$tmp/seq" > "$tmp/synth.json" 2> /dev/null
   check "synth frames" [ "$(json_value "$tmp/synth.json" "['camera_frames']")" = 6 ]
   check "synth layout" [ -f "$tmp/seq/images/cam01/000002.jpg" ] && [ -f "$tmp/seq/gt/landmarks3d.json" ]
+  "$bin" mvbl --dataset="$tmp/seq" --stages=pose --shard=0/2 --out="$tmp/m0" > /dev/null 2>&1
+  "$bin" mvbl --dataset="$tmp/seq" --stages=pose --shard=1/2 --out="$tmp/m1" > /dev/null 2>&1
+  "$bin" merge --inputs="$tmp/m0,$tmp/m1" --out="$tmp/m" > /dev/null
+  check "mvbl shards" [ "$(grep -c . "$tmp/m0/motion.motion")" = 2 ] && [ "$(grep -c . "$tmp/m1/motion.motion")" = 3 ]
+  check "merge joins shards" [ "$(json_value "$tmp/m/landmarks3d.json" ".keys().__len__()")" = 3 ]
+  check "mvbl bad shard" fails_with "--shard" "$bin" mvbl --dataset="$tmp/seq" --shard=2/2 --out="$tmp/m2"
+  check "mvbl unknown camera" fails_with "cam99" "$bin" mvbl --dataset="$tmp/seq" --cameras=cam99 --out="$tmp/m3"
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
   check "synth unknown split" fails_with "no split 'nope'" "$bin" synth \
     --recipe="$here/datasets/cmu_bcn_studio.json" --split=nope --out="$tmp/seq3"

@@ -1,0 +1,230 @@
+// deepcap mvbl --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,NAME,...] [--graph=GRAPH]
+//              [--stages=pose,deform] [--shard=i/n] --out=OUT
+// Multi-view baseline over a sequence (lib/solve/mvbl.h). Writes OUT/motion.motion,
+// OUT/deformation.json, OUT/meshes.meshes, OUT/landmarks3d.json and OUT/report.json.
+// --shard=i/n fits the i-th (0-based) of n contiguous chunks of the selected frames, so a
+// cluster array job can split a sequence; `deepcap merge --inputs=OUT0,OUT1,... --out=OUT` joins
+// the shards' outputs.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "core/frame_selection.h"
+#include "io/deformation_io.h"
+#include "io/graph_io.h"
+#include "io/json_util.h"
+#include "io/mesh_io.h"
+#include "io/points_json.h"
+#include "io/sequence.h"
+#include "io/skeletool_meshes.h"
+#include "io/skeletool_motion.h"
+#include "layers/deformation_layer.h"
+#include "model/kinematics.h"
+#include "solve/mvbl.h"
+
+DEFINE_string(stages, "pose,deform", "stages to run: pose, deform or both");
+DEFINE_string(shard, "", "i/n: fit only the i-th of n contiguous chunks of the frames");
+DEFINE_string(inputs, "", "merge: comma-separated mvbl output folders, in frame order");
+DECLARE_string(dataset);
+DECLARE_string(cameras);
+DECLARE_string(frames);
+DECLARE_string(graph);
+DECLARE_string(graph_mesh);
+DECLARE_string(out);
+
+namespace deepcap {
+namespace {
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (start <= text.size() && !text.empty()) {
+    const size_t end = text.find(',', start);
+    parts.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return parts;
+}
+
+struct MvblOutputs {
+  Motion motion;
+  DeformationSequence deformation;
+  MeshSequence meshes;
+  FramePoints landmarks;
+  nlohmann::json report = nlohmann::json::object();
+};
+
+void WriteOutputs(const std::string& out, const MvblOutputs& o) {
+  std::filesystem::create_directories(out);
+  WriteSkeletoolMotion(out + "/motion.motion", o.motion);
+  if (o.deformation.num_nodes > 0) WriteDeformation(out + "/deformation.json", o.deformation);
+  WriteSkeletoolMeshes(out + "/meshes.meshes", o.meshes);
+  WriteFramePoints(out + "/landmarks3d.json", o.landmarks);
+  WriteJsonFile(out + "/report.json", o.report);
+}
+
+nlohmann::json CostsToJson(const std::map<LossTerm, double>& costs) {
+  static const std::map<LossTerm, const char*> names = {{kKeypointTerm, "keypoint"},
+                                                        {kLimitTerm, "limit"},
+                                                        {kSilhouetteTerm, "silhouette"},
+                                                        {kKeypointGraphTerm, "keypoint_graph"},
+                                                        {kArapTerm, "arap"}};
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& [term, cost] : costs) json[names.at(term)] = cost;
+  return json;
+}
+
+}  // namespace
+
+int RunMvbl() {
+  // The deformation stage's sparse Cholesky (SuiteSparse over OpenBLAS) runs several times
+  // faster single-threaded on a 2-core machine than with OpenMP threads competing; set before
+  // BLAS starts its threads, and only when the user has not chosen.
+  setenv("OMP_NUM_THREADS", "1", /*overwrite=*/0);
+  setenv("OPENBLAS_NUM_THREADS", "1", /*overwrite=*/0);
+  if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
+  if (FLAGS_out.empty()) throw Error("--out: expected an output folder");
+  const Sequence sequence = Sequence::Open(FLAGS_dataset, SplitList(FLAGS_cameras));
+  CharacterOptions character_options;
+  character_options.landmarks_path = sequence.LandmarksPath();
+  const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
+  MvblOptions options;
+  options.pose_stage = FLAGS_stages.find("pose") != std::string::npos;
+  options.deformation_stage = FLAGS_stages.find("deform") != std::string::npos;
+  if (!options.pose_stage && !options.deformation_stage)
+    throw Error("--stages: expected pose, deform or pose,deform, found '" + FLAGS_stages + "'");
+  EmbeddedGraph graph;
+  if (!FLAGS_graph.empty()) {
+    graph = ReadEmbeddedGraphFor(FLAGS_graph, character);
+  } else if (options.deformation_stage) {
+    graph = BuildEmbeddedGraphFromTemplate(character.mesh, 500, character.vertex_rigidity, 0,
+                                           LandmarkRestPositions(character));
+  }
+  const EmbeddedGraph* graph_ptr = graph.NumNodes() > 0 ? &graph : nullptr;
+
+  // Frames: the selection over the sequence's frames, then this shard's chunk.
+  const std::vector<int>& all = sequence.info().frames;
+  std::vector<int> frames;
+  for (int index : ParseFrameSelection(FLAGS_frames, static_cast<int>(all.size())))
+    frames.push_back(all[index]);
+  if (!FLAGS_shard.empty()) {
+    int i = -1, n = 0;
+    if (std::sscanf(FLAGS_shard.c_str(), "%d/%d", &i, &n) != 2 || n <= 0 || i < 0 || i >= n)
+      throw Error("--shard: expected i/n with 0 <= i < n, found '" + FLAGS_shard + "'");
+    const size_t begin = frames.size() * i / n, end = frames.size() * (i + 1) / n;
+    frames = std::vector<int>(frames.begin() + begin, frames.begin() + end);
+  }
+
+  const MvblSolver solver(character, graph_ptr, sequence.rig(), options);
+  std::unique_ptr<DeformationLayer> layer;
+  if (graph_ptr) layer = std::make_unique<DeformationLayer>(character, graph);
+  MvblOutputs outputs;
+  outputs.motion.fps = sequence.info().fps;
+  outputs.deformation.num_nodes = graph.NumNodes();
+  outputs.report["frames"] = nlohmann::json::object();
+  std::unique_ptr<MvblFrameResult> previous;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<RigidTransformd> world_from_joint;
+  DeformationOutput<double> deformed;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const int frame = frames[k];
+    FrameObservations observations;
+    for (int c = 0; c < sequence.rig().Size(); ++c) {
+      observations.keypoints.push_back(sequence.ReadLandmarkDetections(
+          c, frame, character.landmarks, -1, MissingKeypoints::kNoDetection));
+      if (options.deformation_stage)
+        observations.distance_fields.emplace_back(sequence.ReadMask(c, frame));
+    }
+    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
+    // The solution as DOFs with the translation folded into the root, and its surface.
+    outputs.motion.frame_ids.push_back(frame);
+    outputs.motion.frames.push_back(result.dofs);
+    const std::vector<Eigen::Vector3d> landmarks = solver.Landmarks(result);
+    NamedPoints& named = outputs.landmarks[frame];
+    for (int m = 0; m < character.landmarks.Size(); ++m)
+      named.emplace_back(character.landmarks.landmarks[m].name, landmarks[m]);
+    ComputeWorldFromJoint(character.skeleton, result.dofs.data(), &world_from_joint);
+    std::vector<Eigen::Vector3d> vertices;
+    if (layer) {
+      layer->Evaluate(world_from_joint, result.node_euler.data(), result.node_translation.data(),
+                      nullptr, false, &deformed);
+      vertices = deformed.vertices;
+      NodeDeformation d;
+      d.euler =
+          Eigen::Map<const Eigen::VectorXd>(result.node_euler.data(), result.node_euler.size());
+      d.translation = Eigen::Map<const Eigen::VectorXd>(result.node_translation.data(),
+                                                        result.node_translation.size());
+      outputs.deformation.frames[frame] = d;
+    } else {
+      std::vector<RigidTransformd> rest, bones;
+      ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
+      for (RigidTransformd& r : rest) r = r.Inverse();
+      ComputeBoneTransforms(character.skin, world_from_joint, rest, &bones);
+      SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kDualQuaternion,
+                 &vertices);
+    }
+    for (Eigen::Vector3d& v : vertices) v += result.translation;
+    outputs.meshes.frame_ids.push_back(frame);
+    outputs.meshes.frames.push_back(std::move(vertices));
+    outputs.report["frames"][std::to_string(frame)] = {
+        {"cost_before", CostsToJson(result.cost_before)},
+        {"cost_after", CostsToJson(result.cost_after)},
+        {"translation_mm",
+         {result.translation.x(), result.translation.y(), result.translation.z()}},
+        {"pose_iterations", result.pose_iterations},
+        {"deformation_iterations", result.deformation_iterations},
+        {"pose_seconds", result.pose_seconds},
+        {"deformation_seconds", result.deformation_seconds}};
+    previous = std::make_unique<MvblFrameResult>(result);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "mvbl: %zu/%zu frames, %.2f s/frame, ETA %.0f s\n", k + 1, frames.size(),
+                 seconds / (k + 1), seconds / (k + 1) * (frames.size() - k - 1));
+  }
+  outputs.report["note"] =
+      "motion.motion holds the DOFs; the global translation t is in translation_mm";
+  WriteOutputs(FLAGS_out, outputs);
+  std::printf("mvbl: %zu frames written to %s\n", frames.size(), FLAGS_out.c_str());
+  return 0;
+}
+
+int RunMerge() {
+  if (FLAGS_inputs.empty() || FLAGS_out.empty())
+    throw Error("merge: expected --inputs=DIR,DIR,... and --out=DIR");
+  MvblOutputs merged;
+  merged.report["frames"] = nlohmann::json::object();
+  for (const std::string& dir : SplitList(FLAGS_inputs)) {
+    const Motion motion = ReadSkeletoolMotion(dir + "/motion.motion");
+    merged.motion.fps = motion.fps;
+    for (int f = 0; f < motion.NumFrames(); ++f) {
+      merged.motion.frame_ids.push_back(motion.frame_ids[f]);
+      merged.motion.frames.push_back(motion.frames[f]);
+    }
+    if (std::filesystem::exists(dir + "/deformation.json")) {
+      const DeformationSequence d = ReadDeformation(dir + "/deformation.json");
+      merged.deformation.num_nodes = d.num_nodes;
+      for (const auto& [frame, nodes] : d.frames) merged.deformation.frames[frame] = nodes;
+    }
+    const MeshSequence meshes = ReadSkeletoolMeshes(dir + "/meshes.meshes");
+    for (size_t i = 0; i < meshes.frame_ids.size(); ++i) {
+      merged.meshes.frame_ids.push_back(meshes.frame_ids[i]);
+      merged.meshes.frames.push_back(meshes.frames[i]);
+    }
+    for (const auto& [frame, named] : ReadFramePoints(dir + "/landmarks3d.json"))
+      merged.landmarks[frame] = named;
+    const nlohmann::json report = ReadJsonFile(dir + "/report.json");
+    for (const auto& [frame, entry] : report["frames"].items())
+      merged.report["frames"][frame] = entry;
+  }
+  WriteOutputs(FLAGS_out, merged);
+  std::printf("merge: %d frames written to %s\n", merged.motion.NumFrames(), FLAGS_out.c_str());
+  return 0;
+}
+
+}  // namespace deepcap

@@ -1,0 +1,73 @@
+// The multi-view baseline (MVBL): per-frame fitting of the character to multi-view detections
+// and silhouettes, as the paper's upper bound and as the studio's main job.
+//  - Pose stage: DOFs (theta, alpha) and t minimise L_kp + L_limit over all cameras, from the
+//    previous frame's solution (first frame: the global alignment plus root-rotation restarts).
+//    Bad detections (misses, left/right swaps) are handled by iteratively reweighting each
+//    detection's confidence with a Huber weight on its reprojection error.
+//  - Deformation stage: A and T minimise L_sil + L_kpg + L_arap with the pose fixed, from the
+//    previous frame's deformation.
+// DOFs that drive prismatic joints (the root translation, which t replaces, and the
+// person-specific bone scales) stay at the character's rest values; DOFs that move no landmark
+// (fingers, face) keep their starting values, since no detection constrains them.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "losses/frame_energy.h"
+#include "model/camera.h"
+#include "model/character.h"
+#include "model/embedded_graph.h"
+
+namespace deepcap {
+
+struct MvblOptions {
+  bool pose_stage = true;
+  bool deformation_stage = true;
+  LossWeights weights;
+  double huber_px = 8.0;       // reprojection error beyond which a detection is down-weighted
+  int reweighting_rounds = 3;  // pose solves with updated detection weights
+  int pose_iterations = 50;
+  int deformation_iterations = 15;
+  int root_restarts = 4;  // first frame: root rotations about the vertical axis tried
+  // Weak pull of the DOFs towards the start of the frame (the previous solution), px^2 per
+  // DOF unit^2: it settles what the landmarks do not observe (redundant spine joints, limb twist).
+  double dof_prior_weight = 100.0;
+};
+
+struct MvblFrameResult {
+  Eigen::VectorXd dofs;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, mm
+  std::vector<double> node_euler, node_translation;       // A, T (empty without a graph)
+  std::map<LossTerm, double> cost_before, cost_after;
+  int pose_iterations = 0, deformation_iterations = 0;
+  double pose_seconds = 0, deformation_seconds = 0;
+};
+
+class MvblSolver {
+ public:
+  // References must outlive the solver. `graph` may be null (pose stage only).
+  MvblSolver(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
+             const MvblOptions& options);
+
+  // Fits one frame; `previous` (may be null) is the last frame's solution.
+  MvblFrameResult SolveFrame(const FrameObservations& observations,
+                             const MvblFrameResult* previous) const;
+
+  // World landmarks (mm) of a solution: FK(dofs) + t.
+  std::vector<Eigen::Vector3d> Landmarks(const MvblFrameResult& result) const;
+
+ private:
+  void SolvePose(const FrameObservations& observations, bool first_frame,
+                 MvblFrameResult* result) const;
+  void SolveDeformation(const FrameObservations& observations, MvblFrameResult* result) const;
+
+  const Character& character_;
+  const EmbeddedGraph* graph_;
+  const Rig& rig_;
+  MvblOptions options_;
+  std::vector<int> fixed_dofs_;  // drive prismatic joints
+  int root_rotation_dof_ = -1;   // rotates the root about the vertical axis, for restarts
+};
+
+}  // namespace deepcap

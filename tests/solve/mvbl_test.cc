@@ -1,0 +1,101 @@
+#include "solve/mvbl.h"
+
+#include <gtest/gtest.h>
+
+#include "eval/surface_metrics.h"
+#include "io/character_io.h"
+#include "io/mesh_io.h"
+#include "io/points_json.h"
+#include "io/sequence.h"
+#include "layers/deformation_layer.h"
+#include "model/kinematics.h"
+#include "render/rasterizer.h"
+#include "small_ddc_recipe.h"
+#include "synth/synthesizer.h"
+#include "test_data.h"
+
+namespace deepcap {
+namespace {
+
+// As deepcap mvbl does: single-threaded BLAS for the sparse Cholesky, set before BLAS starts.
+const bool kSingleThreadedBlas = [] {
+  setenv("OMP_NUM_THREADS", "1", 0);
+  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  return true;
+}();
+
+TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const std::string dir = testing::TempDir("mvbl");
+  SynthOptions synth;
+  synth.recipe = testing::WriteSmallDdcRecipe(dir, 3.0, 0.02, 0.01);
+  synth.cameras = 8;
+  synth.out = dir + "/seq";
+  RunSynth(synth, nullptr);
+  const Sequence sequence = Sequence::Open(synth.out);
+  const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
+  const EmbeddedGraph graph =
+      BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(testing::DdcPath("ddc_graph.obj")),
+                                      character.vertex_rigidity, LandmarkRestPositions(character));
+  const FramePoints truth = ReadFramePoints(synth.out + "/gt/landmarks3d.json");
+  MvblOptions options;
+  options.deformation_iterations = 8;
+  const MvblSolver solver(character, &graph, sequence.rig(), options);
+  const DeformationLayer layer(character, graph);
+  Rasterizer rasterizer;
+  std::unique_ptr<MvblFrameResult> previous;
+  for (int frame : sequence.info().frames) {
+    FrameObservations observations;
+    std::vector<cv::Mat> masks;
+    for (int c = 0; c < sequence.rig().Size(); ++c) {
+      observations.keypoints.push_back(
+          sequence.ReadLandmarkDetections(c, frame, character.landmarks));
+      masks.push_back(sequence.ReadMask(c, frame));
+      observations.distance_fields.emplace_back(masks.back());
+    }
+    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
+    // Pose: landmarks within 15 mm of the truth on average (3 px detection noise).
+    const std::vector<Eigen::Vector3d> landmarks = solver.Landmarks(result);
+    double error = 0;
+    for (int m = 0; m < character.landmarks.Size(); ++m) {
+      for (const auto& [name, p] : truth.at(frame))
+        if (name == character.landmarks.landmarks[m].name) error += (landmarks[m] - p).norm();
+    }
+    error /= character.landmarks.Size();
+    EXPECT_LT(error, 15.0) << "frame " << frame;
+    // Deformation: the silhouettes fit better than the posed template.
+    std::vector<RigidTransformd> world_from_joint;
+    ComputeWorldFromJoint(character.skeleton, result.dofs.data(), &world_from_joint);
+    DeformationOutput<double> posed, deformed;
+    layer.Evaluate(world_from_joint, nullptr, nullptr, nullptr, false, &posed);
+    layer.Evaluate(world_from_joint, result.node_euler.data(), result.node_translation.data(),
+                   nullptr, false, &deformed);
+    double iou_posed = 0, iou_deformed = 0;
+    for (int c = 0; c < sequence.rig().Size(); ++c) {
+      for (auto* out : {&posed, &deformed}) {
+        std::vector<Eigen::Vector3d> vertices = out->vertices;
+        for (Eigen::Vector3d& v : vertices) v += result.translation;
+        std::vector<Eigen::Vector2d> projected;
+        ProjectPoints(sequence.rig().cameras[c], vertices, &projected);
+        cv::Mat coverage;
+        rasterizer.RenderCoverage(sequence.rig().cameras[c], character.mesh.faces, projected,
+                                  &coverage);
+        (out == &posed ? iou_posed : iou_deformed) +=
+            MaskIoU(coverage, masks[c]) / sequence.rig().Size();
+      }
+    }
+    EXPECT_GT(iou_deformed, iou_posed + 1.0) << "frame " << frame;
+    RecordProperty("frame_" + std::to_string(frame), std::to_string(error) + " mm, IoU " +
+                                                         std::to_string(iou_posed) + " -> " +
+                                                         std::to_string(iou_deformed));
+    std::printf(
+        "frame %d: landmark error %.1f mm, IoU %.2f -> %.2f, pose %.3f s (%d it), deform %.3f s "
+        "(%d it)\n",
+        frame, error, iou_posed, iou_deformed, result.pose_seconds, result.pose_iterations,
+        result.deformation_seconds, result.deformation_iterations);
+    previous = std::make_unique<MvblFrameResult>(result);
+  }
+}
+
+}  // namespace
+}  // namespace deepcap
