@@ -25,6 +25,7 @@ int RunBuildGraph();
 int RunSynth();
 int RunMvbl();
 int RunMerge();
+int RunCheckLabels();
 int RunEval();
 
 // The character named by --character (with --landmarks and --marker_convention).

@@ -32,6 +32,8 @@ const Command kCommands[] = {
      "score a prediction (3D landmarks, meshes) against a sequence's ground truth (GLE, 3DPCK, "
      "AUC, MPJPE, IoU)"},
     {"mvbl", RunMvbl, "multi-view baseline fit of a sequence (pose and deformation stages)"},
+    {"check-labels", RunCheckLabels,
+     "flag suspicious training labels (detections, swaps, missing persons, masks, calibration)"},
     {"merge", RunMerge, "join the outputs of mvbl shards (--inputs=DIR,DIR,... --out=DIR)"},
     {"build-graph", RunBuildGraph,
      "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},

@@ -84,6 +84,9 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
   "$bin" merge --inputs="$tmp/m0,$tmp/m1" --out="$tmp/m" > /dev/null
   check "mvbl shards" [ "$(grep -c . "$tmp/m0/motion.motion")" = 2 ] && [ "$(grep -c . "$tmp/m1/motion.motion")" = 3 ]
   check "merge joins shards" [ "$(json_value "$tmp/m/landmarks3d.json" ".keys().__len__()")" = 3 ]
+  "$bin" check-labels --dataset="$tmp/seq" --out="$tmp/labels.json" > "$tmp/labels.txt"
+  check "check-labels report" [ "$(json_value "$tmp/labels.json" "['cameras'].__len__()")" = 2 ]
+  check "check-labels table" grep -q "cam01" "$tmp/labels.txt"
   check "mvbl bad shard" fails_with "--shard" "$bin" mvbl --dataset="$tmp/seq" --shard=2/2 --out="$tmp/m2"
   check "mvbl unknown camera" fails_with "cam99" "$bin" mvbl --dataset="$tmp/seq" --cameras=cam99 --out="$tmp/m3"
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"

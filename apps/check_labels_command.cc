@@ -1,0 +1,109 @@
+// deepcap check-labels --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,...] --out=REPORT.json
+// Sanity checks of a sequence's training labels (lib/solve/label_check.h) from an MVBL pose fit:
+// outlier detections, left/right swaps, missing persons, disagreeing masks, miscalibrated
+// cameras. Prints a table per camera and writes the flags per camera and frame.
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "core/frame_selection.h"
+#include "io/json_util.h"
+#include "io/sequence.h"
+#include "layers/skinning.h"
+#include "model/kinematics.h"
+#include "solve/label_check.h"
+#include "solve/mvbl.h"
+
+DECLARE_string(dataset);
+DECLARE_string(cameras);
+DECLARE_string(frames);
+DECLARE_string(out);
+
+namespace deepcap {
+
+int RunCheckLabels() {
+  setenv("OMP_NUM_THREADS", "1", 0);
+  if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
+  if (FLAGS_out.empty()) throw Error("--out: expected a report path");
+  std::vector<std::string> names;
+  for (size_t start = 0; !FLAGS_cameras.empty();) {
+    const size_t end = FLAGS_cameras.find(',', start);
+    names.push_back(FLAGS_cameras.substr(start, end == std::string::npos ? end : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  const Sequence sequence = Sequence::Open(FLAGS_dataset, names);
+  CharacterOptions character_options;
+  character_options.landmarks_path = sequence.LandmarksPath();
+  const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
+  MvblOptions options;
+  options.deformation_stage = false;
+  const MvblSolver solver(character, nullptr, sequence.rig(), options);
+  std::vector<RigidTransformd> rest, pose, bones;
+  ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
+  for (RigidTransformd& r : rest) r = r.Inverse();
+  const std::vector<int>& all = sequence.info().frames;
+  std::vector<LabelCheckFrame> frames;
+  std::unique_ptr<MvblFrameResult> previous;
+  for (int index : ParseFrameSelection(FLAGS_frames, static_cast<int>(all.size()))) {
+    LabelCheckFrame frame;
+    frame.frame = all[index];
+    for (int c = 0; c < sequence.rig().Size(); ++c) {
+      frame.keypoints.push_back(sequence.ReadLandmarkDetections(
+          c, frame.frame, character.landmarks, -1, MissingKeypoints::kNoDetection));
+      frame.masks.push_back(sequence.ReadMask(c, frame.frame));
+    }
+    FrameObservations observations;
+    observations.keypoints = frame.keypoints;
+    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
+    frame.landmarks_in_world = solver.Landmarks(result);
+    ComputeWorldFromJoint(character.skeleton, result.dofs.data(), &pose);
+    ComputeBoneTransforms(character.skin, pose, rest, &bones);
+    SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kDualQuaternion,
+               &frame.vertices_in_world);
+    for (Eigen::Vector3d& v : frame.vertices_in_world) v += result.translation;
+    previous = std::make_unique<MvblFrameResult>(result);
+    frames.push_back(std::move(frame));
+  }
+  const LabelReport report = CheckLabels(character, sequence.rig(), frames, LabelCheckOptions());
+
+  nlohmann::json json;
+  json["frames"] = report.frames;
+  json["cameras"] = nlohmann::json::object();
+  std::printf("%-10s %9s %7s %8s %10s %12s %s\n", "camera", "outliers", "swaps", "missing",
+              "bad masks", "bias (px)", "calibration");
+  for (size_t c = 0; c < report.cameras.size(); ++c) {
+    nlohmann::json camera;
+    int outliers = 0, swaps = 0, missing = 0, masks = 0;
+    for (size_t f = 0; f < report.frames.size(); ++f) {
+      const CameraFrameLabels& item = report.items[c][f];
+      nlohmann::json entry;
+      for (int m : item.outlier_landmarks)
+        entry["outliers"].push_back(character.landmarks.landmarks[m].name);
+      for (const auto& [l, r] : item.swapped_pairs)
+        entry["swaps"].push_back(
+            {character.landmarks.landmarks[l].name, character.landmarks.landmarks[r].name});
+      entry["missing_person"] = item.missing_person;
+      entry["mask_iou"] = item.mask_iou;
+      entry["mask_disagrees"] = item.mask_disagrees;
+      camera["frames"][std::to_string(report.frames[f])] = entry;
+      outliers += item.outlier_landmarks.size();
+      swaps += item.swapped_pairs.size();
+      missing += item.missing_person;
+      masks += item.mask_disagrees;
+    }
+    camera["bias_px"] = {report.camera_bias_px[c].x(), report.camera_bias_px[c].y()};
+    camera["miscalibrated"] = static_cast<bool>(report.camera_miscalibrated[c]);
+    json["cameras"][report.cameras[c]] = camera;
+    std::printf("%-10s %9d %7d %8d %10d %12.1f %s\n", report.cameras[c].c_str(), outliers, swaps,
+                missing, masks, report.camera_bias_px[c].norm(),
+                report.camera_miscalibrated[c] ? "OFF" : "ok");
+  }
+  WriteJsonFile(FLAGS_out, json);
+  return 0;
+}
+
+}  // namespace deepcap
