@@ -42,9 +42,6 @@ int RunCheckLabels() {
   MvblOptions options;
   options.deformation_stage = false;
   const MvblSolver solver(character, nullptr, sequence.rig(), options);
-  std::vector<RigidTransformd> rest, pose, bones;
-  ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
-  for (RigidTransformd& r : rest) r = r.Inverse();
   const std::vector<int>& all = sequence.info().frames;
   std::vector<LabelCheckFrame> frames;
   std::unique_ptr<MvblFrameResult> previous;
@@ -60,11 +57,7 @@ int RunCheckLabels() {
     observations.keypoints = frame.keypoints;
     const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
     frame.landmarks_in_world = solver.Landmarks(result);
-    ComputeWorldFromJoint(character.skeleton, result.dofs.data(), &pose);
-    ComputeBoneTransforms(character.skin, pose, rest, &bones);
-    SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kDualQuaternion,
-               &frame.vertices_in_world);
-    for (Eigen::Vector3d& v : frame.vertices_in_world) v += result.translation;
+    frame.vertices_in_world = solver.Surface(result);
     previous = std::make_unique<MvblFrameResult>(result);
     frames.push_back(std::move(frame));
   }

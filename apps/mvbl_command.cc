@@ -122,16 +122,12 @@ int RunMvbl() {
   }
 
   const MvblSolver solver(character, graph_ptr, sequence.rig(), options);
-  std::unique_ptr<DeformationLayer> layer;
-  if (graph_ptr) layer = std::make_unique<DeformationLayer>(character, graph);
   MvblOutputs outputs;
   outputs.motion.fps = sequence.info().fps;
   outputs.deformation.num_nodes = graph.NumNodes();
   outputs.report["frames"] = nlohmann::json::object();
   std::unique_ptr<MvblFrameResult> previous;
   const auto start = std::chrono::steady_clock::now();
-  std::vector<RigidTransformd> world_from_joint;
-  DeformationOutput<double> deformed;
   for (size_t k = 0; k < frames.size(); ++k) {
     const int frame = frames[k];
     FrameObservations observations;
@@ -149,27 +145,15 @@ int RunMvbl() {
     NamedPoints& named = outputs.landmarks[frame];
     for (int m = 0; m < character.landmarks.Size(); ++m)
       named.emplace_back(character.landmarks.landmarks[m].name, landmarks[m]);
-    ComputeWorldFromJoint(character.skeleton, result.dofs.data(), &world_from_joint);
-    std::vector<Eigen::Vector3d> vertices;
-    if (layer) {
-      layer->Evaluate(world_from_joint, result.node_euler.data(), result.node_translation.data(),
-                      nullptr, false, &deformed);
-      vertices = deformed.vertices;
+    std::vector<Eigen::Vector3d> vertices = solver.Surface(result);
+    if (graph_ptr) {
       NodeDeformation d;
       d.euler =
           Eigen::Map<const Eigen::VectorXd>(result.node_euler.data(), result.node_euler.size());
       d.translation = Eigen::Map<const Eigen::VectorXd>(result.node_translation.data(),
                                                         result.node_translation.size());
       outputs.deformation.frames[frame] = d;
-    } else {
-      std::vector<RigidTransformd> rest, bones;
-      ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
-      for (RigidTransformd& r : rest) r = r.Inverse();
-      ComputeBoneTransforms(character.skin, world_from_joint, rest, &bones);
-      SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kDualQuaternion,
-                 &vertices);
     }
-    for (Eigen::Vector3d& v : vertices) v += result.translation;
     outputs.meshes.frame_ids.push_back(frame);
     outputs.meshes.frames.push_back(std::move(vertices));
     outputs.report["frames"][std::to_string(frame)] = {

@@ -14,6 +14,9 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include <memory>
+
+#include "layers/deformation_layer.h"
 #include "losses/frame_energy.h"
 #include "model/camera.h"
 #include "model/character.h"
@@ -56,6 +59,9 @@ class MvblSolver {
 
   // World landmarks (mm) of a solution: FK(dofs) + t.
   std::vector<Eigen::Vector3d> Landmarks(const MvblFrameResult& result) const;
+  // World surface (mm) of a solution: the deformation layer with its A, T when the solver has a
+  // graph and the result a deformation, else the template skinned by dual quaternions; then + t.
+  std::vector<Eigen::Vector3d> Surface(const MvblFrameResult& result) const;
 
  private:
   void SolvePose(const FrameObservations& observations, bool first_frame,
@@ -66,6 +72,8 @@ class MvblSolver {
   const EmbeddedGraph* graph_;
   const Rig& rig_;
   MvblOptions options_;
+  std::unique_ptr<DeformationLayer> layer_;  // with a graph
+  std::vector<RigidTransformd> rest_joint_from_world_;
   std::vector<int> fixed_dofs_;  // drive prismatic joints
   int root_rotation_dof_ = -1;   // rotates the root about the vertical axis, for restarts
 };

@@ -97,19 +97,12 @@ TEST(LabelCheck, FlagsInjectedFaults) {
   options.deformation_stage = false;
   const MvblSolver solver(character, nullptr, rig, options);
   std::unique_ptr<MvblFrameResult> previous;
-  std::vector<RigidTransformd> rest, pose, bones;
-  ComputeWorldFromJoint(character.skeleton, character.rest_dofs.data(), &rest);
-  for (RigidTransformd& r : rest) r = r.Inverse();
   for (LabelCheckFrame& frame : frames) {
     FrameObservations observations;
     observations.keypoints = frame.keypoints;
     const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
     frame.landmarks_in_world = solver.Landmarks(result);
-    ComputeWorldFromJoint(character.skeleton, result.dofs.data(), &pose);
-    ComputeBoneTransforms(character.skin, pose, rest, &bones);
-    SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kDualQuaternion,
-               &frame.vertices_in_world);
-    for (Eigen::Vector3d& v : frame.vertices_in_world) v += result.translation;
+    frame.vertices_in_world = solver.Surface(result);
     previous = std::make_unique<MvblFrameResult>(result);
   }
   const LabelReport report = CheckLabels(character, rig, frames, LabelCheckOptions());
