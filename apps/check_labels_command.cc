@@ -4,7 +4,6 @@
 // cameras. Prints a table per camera and writes the flags per camera and frame.
 #include <cstdio>
 #include <cstdlib>
-#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -12,10 +11,7 @@
 #include "core/frame_selection.h"
 #include "io/json_util.h"
 #include "io/sequence.h"
-#include "layers/skinning.h"
-#include "model/kinematics.h"
 #include "solve/label_check.h"
-#include "solve/mvbl.h"
 
 DECLARE_string(dataset);
 DECLARE_string(cameras);
@@ -39,12 +35,8 @@ int RunCheckLabels() {
   CharacterOptions character_options;
   character_options.landmarks_path = sequence.LandmarksPath();
   const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
-  MvblOptions options;
-  options.deformation_stage = false;
-  const MvblSolver solver(character, nullptr, sequence.rig(), options);
   const std::vector<int>& all = sequence.info().frames;
   std::vector<LabelCheckFrame> frames;
-  std::unique_ptr<MvblFrameResult> previous;
   for (int index : ParseFrameSelection(FLAGS_frames, static_cast<int>(all.size()))) {
     LabelCheckFrame frame;
     frame.frame = all[index];
@@ -53,14 +45,9 @@ int RunCheckLabels() {
           c, frame.frame, character.landmarks, -1, MissingKeypoints::kNoDetection));
       frame.masks.push_back(sequence.ReadMask(c, frame.frame));
     }
-    FrameObservations observations;
-    observations.keypoints = frame.keypoints;
-    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
-    frame.landmarks_in_world = solver.Landmarks(result);
-    frame.vertices_in_world = solver.Surface(result);
-    previous = std::make_unique<MvblFrameResult>(result);
     frames.push_back(std::move(frame));
   }
+  FitLabelCheckFrames(character, sequence.rig(), &frames);
   const LabelReport report = CheckLabels(character, sequence.rig(), frames, LabelCheckOptions());
 
   nlohmann::json json;

@@ -1,4 +1,5 @@
-// A small synthetic-studio recipe for tests: the shared DDC actor, 3 cameras, frames 40..43.
+// A small synthetic-studio recipe for tests (the shared DDC actor, 3 cameras, frames 40..43) and
+// the sequence it renders. Test programs using SynthesizeSmallDdcSequence link deepcap_synth.
 #pragma once
 
 #include <fstream>
@@ -6,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "synth/synthesizer.h"
 #include "test_data.h"
 
 namespace deepcap::testing {
@@ -26,6 +28,18 @@ inline std::string WriteSmallDdcRecipe(const std::string& dir, double noise_px =
   const std::string path = dir + "/recipe.json";
   std::ofstream(path) << recipe.dump(1);
   return path;
+}
+
+// Renders the small recipe with `cameras` cameras into DIR/seq and returns that folder.
+inline std::string SynthesizeSmallDdcSequence(const std::string& dir, int cameras,
+                                              double noise_px = 0.0, double miss_rate = 0.0,
+                                              double swap_rate = 0.0) {
+  SynthOptions options;
+  options.recipe = WriteSmallDdcRecipe(dir, noise_px, miss_rate, swap_rate);
+  options.cameras = cameras;
+  options.out = dir + "/seq";
+  RunSynth(options, nullptr);
+  return options.out;
 }
 
 }  // namespace deepcap::testing

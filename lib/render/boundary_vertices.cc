@@ -8,11 +8,18 @@ namespace deepcap {
 namespace {
 
 // Rounded pixel of a projection; false outside the image (NaN included).
-bool RoundedPixel(const Eigen::Vector2d& p, int width, int height, int* x, int* y) {
+// The 3x3 window around a projection's rounded pixel, clipped to the image; false when the
+// pixel itself is outside.
+struct Window {
+  int x0, x1, y0, y1;
+};
+
+bool WindowAround(const Eigen::Vector2d& p, int width, int height, Window* window) {
   const double fx = std::floor(p[0] + 0.5), fy = std::floor(p[1] + 0.5);
   if (!(fx >= 0 && fx < width && fy >= 0 && fy < height)) return false;
-  *x = static_cast<int>(fx);
-  *y = static_cast<int>(fy);
+  const int x = static_cast<int>(fx), y = static_cast<int>(fy);
+  *window = {std::max(x - 1, 0), std::min(x + 1, width - 1), std::max(y - 1, 0),
+             std::min(y + 1, height - 1)};
   return true;
 }
 
@@ -30,14 +37,12 @@ void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const c
   const int width = coverage.cols, height = coverage.rows;
   const int num = static_cast<int>(projected.size());
   for (int i = 0; i < num; ++i) {
-    int x, y;
-    if (!RoundedPixel(projected[i], width, height, &x, &y)) continue;
-    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, width - 1);
-    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, height - 1);
+    Window w;
+    if (!WindowAround(projected[i], width, height, &w)) continue;
     bool uncovered = false;
-    for (int v = y0; v <= y1 && !uncovered; ++v) {
+    for (int v = w.y0; v <= w.y1 && !uncovered; ++v) {
       const uchar* row = coverage.ptr<uchar>(v);
-      for (int u = x0; u <= x1; ++u) uncovered |= row[u] == 0;
+      for (int u = w.x0; u <= w.x1; ++u) uncovered |= row[u] == 0;
     }
     if (uncovered) boundary->push_back(i);
   }
@@ -55,15 +60,13 @@ void FindVisibleBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
   const int width = coverage.cols, height = coverage.rows;
   const int num = static_cast<int>(projected.size());
   for (int i = 0; i < num; ++i) {
-    int x, y;
-    if (!RoundedPixel(projected[i], width, height, &x, &y)) continue;
-    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, width - 1);
-    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, height - 1);
+    Window w;
+    if (!WindowAround(projected[i], width, height, &w)) continue;
     bool uncovered = false, visible = false;
-    for (int v = y0; v <= y1; ++v) {
+    for (int v = w.y0; v <= w.y1; ++v) {
       const uchar* row = coverage.ptr<uchar>(v);
       const float* z = depth.ptr<float>(v);
-      for (int u = x0; u <= x1; ++u) {
+      for (int u = w.x0; u <= w.x1; ++u) {
         if (row[u] == 0) {
           uncovered = true;
         } else if (std::abs(vertex_depth[i] - z[u]) <= depth_tolerance_mm) {

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 
+#include <memory>
+
 #include "losses/observations.h"
 #include "render/rasterizer.h"
+#include "solve/mvbl.h"
 
 namespace deepcap {
 namespace {
@@ -14,6 +17,22 @@ double Iou(const cv::Mat& a, const cv::Mat& b) {
 }
 
 }  // namespace
+
+void FitLabelCheckFrames(const Character& character, const Rig& rig,
+                         std::vector<LabelCheckFrame>* frames) {
+  MvblOptions options;
+  options.deformation_stage = false;
+  const MvblSolver solver(character, nullptr, rig, options);
+  std::unique_ptr<MvblFrameResult> previous;
+  for (LabelCheckFrame& frame : *frames) {
+    FrameObservations observations;
+    observations.keypoints = frame.keypoints;
+    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
+    frame.landmarks_in_world = solver.Landmarks(result);
+    frame.vertices_in_world = solver.Surface(result);
+    previous = std::make_unique<MvblFrameResult>(result);
+  }
+}
 
 LabelReport CheckLabels(const Character& character, const Rig& rig,
                         const std::vector<LabelCheckFrame>& frames,

@@ -47,6 +47,11 @@ struct LabelCheckFrame {
   std::vector<cv::Mat> masks;                           // [camera], may be empty
 };
 
+// Fits each frame's detections with MVBL's pose stage (frame by frame, each from the last) and
+// fills landmarks_in_world and vertices_in_world (the skinned template) for CheckLabels.
+void FitLabelCheckFrames(const Character& character, const Rig& rig,
+                         std::vector<LabelCheckFrame>* frames);
+
 LabelReport CheckLabels(const Character& character, const Rig& rig,
                         const std::vector<LabelCheckFrame>& frames,
                         const LabelCheckOptions& options);

@@ -26,10 +26,7 @@ class EvaluationTest : public ::testing::Test {
   static void SetUpTestSuite() {
     if (!fs::exists(testing::DdcPath("ddc.character"))) return;
     dir_ = new std::string(testing::TempDir("eval_harness"));
-    SynthOptions options;
-    options.recipe = testing::WriteSmallDdcRecipe(*dir_);
-    options.out = *dir_ + "/seq";
-    RunSynth(options, nullptr);
+    testing::SynthesizeSmallDdcSequence(*dir_, 3);
   }
   static void TearDownTestSuite() {
     delete dir_;

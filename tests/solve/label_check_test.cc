@@ -23,13 +23,8 @@ namespace {
 // them and <= 2% of the clean items.
 TEST(LabelCheck, FlagsInjectedFaults) {
   DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
-  const std::string dir = testing::TempDir("label_check");
-  SynthOptions synth;
-  synth.recipe = testing::WriteSmallDdcRecipe(dir, 3.0, 0.0, 0.0);
-  synth.cameras = 8;
-  synth.out = dir + "/seq";
-  RunSynth(synth, nullptr);
-  const Sequence sequence = Sequence::Open(synth.out);
+  const Sequence sequence =
+      Sequence::Open(testing::SynthesizeSmallDdcSequence(testing::TempDir("label_check"), 8, 3.0));
   const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
   const int cameras = sequence.rig().Size(), M = character.landmarks.Size();
   const std::vector<int>& frame_ids = sequence.info().frames;
@@ -93,18 +88,7 @@ TEST(LabelCheck, FlagsInjectedFaults) {
   }
 
   // Fit with MVBL's pose stage on the faulty labels, then check.
-  MvblOptions options;
-  options.deformation_stage = false;
-  const MvblSolver solver(character, nullptr, rig, options);
-  std::unique_ptr<MvblFrameResult> previous;
-  for (LabelCheckFrame& frame : frames) {
-    FrameObservations observations;
-    observations.keypoints = frame.keypoints;
-    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
-    frame.landmarks_in_world = solver.Landmarks(result);
-    frame.vertices_in_world = solver.Surface(result);
-    previous = std::make_unique<MvblFrameResult>(result);
-  }
+  FitLabelCheckFrames(character, rig, &frames);
   const LabelReport report = CheckLabels(character, rig, frames, LabelCheckOptions());
 
   int faults = 0, caught = 0, clean = 0, false_alarms = 0;

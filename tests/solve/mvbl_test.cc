@@ -26,18 +26,14 @@ const bool kSingleThreadedBlas = [] {
 
 TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
   DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
-  const std::string dir = testing::TempDir("mvbl");
-  SynthOptions synth;
-  synth.recipe = testing::WriteSmallDdcRecipe(dir, 3.0, 0.02, 0.01);
-  synth.cameras = 8;
-  synth.out = dir + "/seq";
-  RunSynth(synth, nullptr);
-  const Sequence sequence = Sequence::Open(synth.out);
+  const std::string seq =
+      testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl"), 8, 3.0, 0.02, 0.01);
+  const Sequence sequence = Sequence::Open(seq);
   const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
   const EmbeddedGraph graph =
       BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(testing::DdcPath("ddc_graph.obj")),
                                       character.vertex_rigidity, LandmarkRestPositions(character));
-  const FramePoints truth = ReadFramePoints(synth.out + "/gt/landmarks3d.json");
+  const FramePoints truth = ReadFramePoints(seq + "/gt/landmarks3d.json");
   MvblOptions options;
   options.deformation_iterations = 8;
   const MvblSolver solver(character, &graph, sequence.rig(), options);
