@@ -12,11 +12,23 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# BLAS: the system's libblas.so.3 (OpenBLAS through Debian's alternatives). FindBLAS would pick
+# ATLAS's libf77blas first, and Debian's Ceres target names it too; its reference dgemm_ would
+# then serve every SuiteSparse factorisation at a fraction of OpenBLAS's speed.
+set(BLA_VENDOR Generic)
 find_package(Ceres REQUIRED)
+foreach(target Ceres::ceres SuiteSparse::CHOLMOD)
+  if(TARGET ${target})
+    get_target_property(link_libraries ${target} INTERFACE_LINK_LIBRARIES)
+    list(FILTER link_libraries EXCLUDE REGEX "libf77blas|libatlas")
+    set_target_properties(${target} PROPERTIES INTERFACE_LINK_LIBRARIES "${link_libraries}")
+  endif()
+endforeach()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(assimp REQUIRED)
 find_package(gflags REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED)  # to cap the OpenMP threads of SuiteSparse and OpenBLAS
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 

@@ -21,7 +21,7 @@ DECLARE_string(out);
 namespace deepcap {
 
 int RunCheckLabels() {
-  setenv("OMP_NUM_THREADS", "1", 0);
+  UseOneOpenMpThreadUnlessSet();
   if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
   if (FLAGS_out.empty()) throw Error("--out: expected a report path");
   std::vector<std::string> names;

@@ -28,6 +28,12 @@ int RunMerge();
 int RunCheckLabels();
 int RunEval();
 
+// The per-frame sparse Cholesky (SuiteSparse, OpenBLAS) runs faster on one thread than with
+// OpenMP threads spinning against each other on a small machine: one thread unless the user set
+// OMP_NUM_THREADS. (Setting the variable from inside the program is too late: the OpenMP runtime
+// reads it when it loads.)
+void UseOneOpenMpThreadUnlessSet();
+
 // The character named by --character (with --landmarks and --marker_convention).
 Character LoadCharacterFromFlags();
 

@@ -1,7 +1,9 @@
 // deepcap: dense human performance capture toolkit. Usage: deepcap <command> [--flags].
 #include <gflags/gflags.h>
+#include <omp.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -63,6 +65,10 @@ Character LoadCharacterFromFlags() {
 }
 
 }  // namespace deepcap
+
+void deepcap::UseOneOpenMpThreadUnlessSet() {
+  if (!std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
+}
 
 int main(int argc, char** argv) {
   using namespace deepcap;

@@ -1,5 +1,6 @@
 // deepcap mvbl --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,NAME,...] [--graph=GRAPH]
-//              [--stages=pose,deform] [--shard=i/n] --out=OUT
+//              [--stages=pose,deform] [--shard=i/n] [--pose_iterations=N]
+//              [--deformation_iterations=N] --out=OUT
 // Multi-view baseline over a sequence (lib/solve/mvbl.h). Writes OUT/motion.motion,
 // OUT/deformation.json, OUT/meshes.meshes, OUT/landmarks3d.json and OUT/report.json.
 // --shard=i/n fits the i-th (0-based) of n contiguous chunks of the selected frames, so a
@@ -30,6 +31,17 @@
 DEFINE_string(stages, "pose,deform", "stages to run: pose, deform or both");
 DEFINE_string(shard, "", "i/n: fit only the i-th of n contiguous chunks of the frames");
 DEFINE_string(inputs, "", "merge: comma-separated mvbl output folders, in frame order");
+DEFINE_int32(pose_iterations, deepcap::MvblOptions().pose_iterations,
+             "pose stage: solver iterations per reweighting round");
+DEFINE_bool(data_to_model, false,
+            "deformation stage: add the original's data-to-model silhouette pull (mask contours)");
+DEFINE_double(silhouette_weight, deepcap::MvblOptions().weights.silhouette,
+              "deformation stage: L_sil weight");
+DEFINE_double(arap_weight, deepcap::MvblOptions().weights.arap, "deformation stage: L_arap weight");
+DEFINE_double(keypoint_graph_weight, deepcap::MvblOptions().weights.keypoint_graph,
+              "deformation stage: L_kpg weight");
+DEFINE_int32(deformation_iterations, deepcap::MvblOptions().deformation_iterations,
+             "deformation stage: solver iterations per frame");
 DECLARE_string(dataset);
 DECLARE_string(cameras);
 DECLARE_string(frames);
@@ -83,11 +95,7 @@ nlohmann::json CostsToJson(const std::map<LossTerm, double>& costs) {
 }  // namespace
 
 int RunMvbl() {
-  // The deformation stage's sparse Cholesky (SuiteSparse over OpenBLAS) runs several times
-  // faster single-threaded on a 2-core machine than with OpenMP threads competing; set before
-  // BLAS starts its threads, and only when the user has not chosen.
-  setenv("OMP_NUM_THREADS", "1", /*overwrite=*/0);
-  setenv("OPENBLAS_NUM_THREADS", "1", /*overwrite=*/0);
+  UseOneOpenMpThreadUnlessSet();
   if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
   if (FLAGS_out.empty()) throw Error("--out: expected an output folder");
   const Sequence sequence = Sequence::Open(FLAGS_dataset, SplitList(FLAGS_cameras));
@@ -97,6 +105,14 @@ int RunMvbl() {
   MvblOptions options;
   options.pose_stage = FLAGS_stages.find("pose") != std::string::npos;
   options.deformation_stage = FLAGS_stages.find("deform") != std::string::npos;
+  if (FLAGS_pose_iterations < 1 || FLAGS_deformation_iterations < 1)
+    throw Error("--pose_iterations, --deformation_iterations: expected at least 1");
+  options.pose_iterations = FLAGS_pose_iterations;
+  options.deformation_iterations = FLAGS_deformation_iterations;
+  options.weights.data_to_model = FLAGS_data_to_model;
+  options.weights.silhouette = FLAGS_silhouette_weight;
+  options.weights.arap = FLAGS_arap_weight;
+  options.weights.keypoint_graph = FLAGS_keypoint_graph_weight;
   if (!options.pose_stage && !options.deformation_stage)
     throw Error("--stages: expected pose, deform or pose,deform, found '" + FLAGS_stages + "'");
   EmbeddedGraph graph;
@@ -121,7 +137,7 @@ int RunMvbl() {
     frames = std::vector<int>(frames.begin() + begin, frames.begin() + end);
   }
 
-  const MvblSolver solver(character, graph_ptr, sequence.rig(), options);
+  MvblSolver solver(character, graph_ptr, sequence.rig(), options);
   MvblOutputs outputs;
   outputs.motion.fps = sequence.info().fps;
   outputs.deformation.num_nodes = graph.NumNodes();
@@ -134,8 +150,11 @@ int RunMvbl() {
     for (int c = 0; c < sequence.rig().Size(); ++c) {
       observations.keypoints.push_back(sequence.ReadLandmarkDetections(
           c, frame, character.landmarks, -1, MissingKeypoints::kNoDetection));
-      if (options.deformation_stage)
-        observations.distance_fields.emplace_back(sequence.ReadMask(c, frame));
+      if (options.deformation_stage) {
+        const cv::Mat mask = sequence.ReadMask(c, frame);
+        observations.distance_fields.emplace_back(mask);
+        if (FLAGS_data_to_model) observations.contours.push_back(MaskContourPixels(mask));
+      }
     }
     const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
     // The solution as DOFs with the translation folded into the root, and its surface.

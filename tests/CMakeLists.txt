@@ -24,7 +24,7 @@ deepcap_layer_tests(layers layers Ceres::ceres)
 deepcap_layer_tests(render render opencv_imgproc)
 deepcap_layer_tests(losses losses Ceres::ceres)
 deepcap_layer_tests(synth synth)
-deepcap_layer_tests(solve solve deepcap_synth deepcap_eval)
+deepcap_layer_tests(solve solve deepcap_synth deepcap_eval OpenMP::OpenMP_CXX)
 deepcap_layer_tests(eval eval deepcap_synth)
 
 add_subdirectory(benchmarks)

@@ -55,7 +55,7 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
       }
       AddBlock(kSilhouetteTerm,
                new SilhouetteCost(*state_, observations, i, weights.silhouette,
-                                  weights.data_to_model_weight),
+                                  weights.data_to_model_weight, weights.silhouette_rows),
                nullptr, blocks);
     }
   }
@@ -123,14 +123,29 @@ double FrameEnergy::Evaluate(unsigned groups, Eigen::VectorXd* gradient) {
 }
 
 std::map<LossTerm, double> FrameEnergy::CostPerTerm() {
+  // One model evaluation for all terms, then each functor directly (Problem::Evaluate per term
+  // builds a program and re-runs the evaluation callback each time).
+  state_->Update();
   std::map<LossTerm, double> costs;
+  std::vector<double> residuals;
+  std::vector<double*> blocks;
   for (const auto& [term, ids] : blocks_by_term_) {
-    ceres::Problem::EvaluateOptions options;
-    options.residual_blocks = ids;
-    options.num_threads = 1;
-    double cost = 0;
-    problem_->Evaluate(options, &cost, nullptr, nullptr, nullptr);
-    costs[term] = cost;
+    double total = 0;
+    for (ceres::ResidualBlockId id : ids) {
+      const ceres::CostFunction* cost = problem_->GetCostFunctionForResidualBlock(id);
+      residuals.resize(cost->num_residuals());
+      problem_->GetParameterBlocksForResidualBlock(id, &blocks);
+      cost->Evaluate(blocks.data(), residuals.data(), nullptr);
+      double squared = 0;
+      for (double r : residuals) squared += r * r;
+      if (const ceres::LossFunction* loss = problem_->GetLossFunctionForResidualBlock(id)) {
+        double rho[3];
+        loss->Evaluate(squared, rho);
+        squared = rho[0];
+      }
+      total += 0.5 * squared;
+    }
+    costs[term] = total;
   }
   return costs;
 }

@@ -48,6 +48,9 @@ struct LossWeights {
   // The original's data-to-model silhouette pull (needs FrameObservations::contours).
   bool data_to_model = false;
   double data_to_model_weight = 1.0;
+  // Residual rows per silhouette block: 0 = one per camera (times 4 with data-to-model), else the
+  // compact layout of SilhouetteCost (same cost and gradient, far fewer zero rows to factor).
+  int silhouette_rows = 0;
 };
 
 class FrameEnergy {

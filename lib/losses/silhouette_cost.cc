@@ -8,18 +8,19 @@
 namespace deepcap {
 
 SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations& observations,
-                               int vertex, double weight, double data_to_model_weight)
+                               int vertex, double weight, double data_to_model_weight, int rows)
     : state_(state),
       observations_(observations),
       vertex_(vertex),
       sqrt_weight_(std::sqrt(weight)),
       sqrt_data_to_model_weight_(std::sqrt(data_to_model_weight)),
-      stride_(state.contours ? 4 : 1) {
+      stride_(state.contours ? 4 : 1),
+      compact_(rows > 0) {
   const EmbeddedGraph* graph = state.graph();
   if (!graph) throw Error("silhouette cost: needs an embedded graph");
   if (static_cast<int>(observations.distance_fields.size()) != state.rig().Size())
     throw Error("silhouette cost: expected one distance field per camera");
-  set_num_residuals(stride_ * state.rig().Size());
+  set_num_residuals(compact_ ? rows : stride_ * state.rig().Size());
   for (int e = graph->vertex_begin[vertex]; e < graph->vertex_begin[vertex + 1]; ++e) {
     mutable_parameter_block_sizes()->push_back(3);  // A_k
     mutable_parameter_block_sizes()->push_back(3);  // T_k
@@ -45,7 +46,7 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   const int cameras = state_.rig().Size();
   bool any_boundary = false;
   for (int c = 0; c < cameras; ++c) any_boundary |= state_.IsBoundary(c, vertex_);
-  const int rows = stride_ * cameras;
+  const int rows = num_residuals();
   std::fill(residuals, residuals + rows, 0.0);
   if (!any_boundary) {  // the common case: nothing to pull
     if (jacobians) {
@@ -68,6 +69,23 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   const Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
 
   Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = Eigen::MatrixXd::Zero(rows, 3);
+  // Places residual r with row Jacobian d (w.r.t. y): at `row` in the full layout, else in the
+  // next compact row, the last one collecting the root-sum-square of the overflow.
+  int next = 0;
+  double overflow_squared = 0.0;
+  Eigen::RowVector3d overflow_gradient = Eigen::RowVector3d::Zero();
+  auto emit = [&](int row, double r, const Eigen::RowVector3d& d) {
+    if (!compact_) {
+      residuals[row] = r;
+      dr_dy.row(row) = d;
+    } else if (next < rows - 1) {
+      residuals[next] = r;
+      dr_dy.row(next++) = d;
+    } else {
+      overflow_squared += r * r;
+      overflow_gradient += r * d;
+    }
+  };
   for (int c = 0; c < cameras; ++c) {
     if (!state_.IsBoundary(c, vertex_)) continue;
     const Camera& camera = state_.rig().cameras[c];
@@ -79,18 +97,21 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
     const double scale = sqrt_weight_ * DirectionalWeight(state_, field, c, vertex_);
     if (scale != 0.0) {
       Eigen::Vector2d gradient;
-      residuals[stride_ * c] = scale * field.ValueAndGradient(pixel, &gradient);
-      dr_dy.row(stride_ * c) = scale * gradient.transpose() * dpixel_dy;
+      const double r = scale * field.ValueAndGradient(pixel, &gradient);
+      emit(stride_ * c, r, scale * gradient.transpose() * dpixel_dy);
     }
     if (const FrameState::ContourPull* pull = state_.Pull(c, vertex_)) {
       const double s = sqrt_data_to_model_weight_ / state_.data_to_model_radius_px;
       const double sn = s * std::sqrt(static_cast<double>(pull->count));
-      residuals[stride_ * c + 1] = sn * (pixel.x() - pull->mean.x());
-      residuals[stride_ * c + 2] = sn * (pixel.y() - pull->mean.y());
-      residuals[stride_ * c + 3] = s * std::sqrt(std::max(pull->spread, 0.0));
-      dr_dy.row(stride_ * c + 1) = sn * dpixel_dy.row(0);
-      dr_dy.row(stride_ * c + 2) = sn * dpixel_dy.row(1);
+      emit(stride_ * c + 1, sn * (pixel.x() - pull->mean.x()), sn * dpixel_dy.row(0));
+      emit(stride_ * c + 2, sn * (pixel.y() - pull->mean.y()), sn * dpixel_dy.row(1));
+      emit(stride_ * c + 3, s * std::sqrt(std::max(pull->spread, 0.0)), Eigen::RowVector3d::Zero());
     }
+  }
+  if (overflow_squared > 0.0) {
+    const double root = std::sqrt(overflow_squared);
+    residuals[rows - 1] = root;
+    dr_dy.row(rows - 1) = overflow_gradient / root;
   }
   if (!jacobians) return true;
   Eigen::Matrix3d derivatives[3];

@@ -10,6 +10,11 @@
 // the contour pixels p assigned to this vertex pull it with sum_p ||pi(V) - p||^2 / R^2
 // (R = 30 px), written exactly as sqrt(n) (pi(V) - mean) / R and a constant sqrt(spread) / R,
 // scaled by sqrt(data_to_model_weight). Residuals are camera-major: [c * stride + j].
+// Compact layout (`rows` > 0): a vertex is a boundary vertex in few cameras at a time, yet the
+// normal equations pay for every row, zero or not. With `rows` residuals, the non-zero residuals
+// fill them in camera order and, when there are more, the last row holds the root-sum-square of
+// the rest (its Jacobian sum_j r_j J_j / that root). Cost and gradient stay exact; only the
+// Gauss-Newton curvature of the overflow row is a rank-one summary.
 // Parameter blocks: A_k, T_k (3 each) for every node k of the vertex, in the graph's order.
 // The pose and the boundary sets come from the FrameState (the pose is fixed in the deformation
 // stage); the vertex itself is recomputed from the A_k, T_k passed in, so the cost is exact for
@@ -25,7 +30,7 @@ namespace deepcap {
 class SilhouetteCost final : public ceres::CostFunction {
  public:
   SilhouetteCost(const FrameState& state, const FrameObservations& observations, int vertex,
-                 double weight, double data_to_model_weight = 1.0);
+                 double weight, double data_to_model_weight = 1.0, int rows = 0);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -41,6 +46,7 @@ class SilhouetteCost final : public ceres::CostFunction {
   const double sqrt_weight_;
   const double sqrt_data_to_model_weight_;
   const int stride_;  // residuals per camera: 1, or 4 with the data-to-model term
+  const bool compact_;
 };
 
 }  // namespace deepcap

@@ -22,7 +22,7 @@ void FitLabelCheckFrames(const Character& character, const Rig& rig,
                          std::vector<LabelCheckFrame>* frames) {
   MvblOptions options;
   options.deformation_stage = false;
-  const MvblSolver solver(character, nullptr, rig, options);
+  MvblSolver solver(character, nullptr, rig, options);
   std::unique_ptr<MvblFrameResult> previous;
   for (LabelCheckFrame& frame : *frames) {
     FrameObservations observations;

@@ -87,7 +87,7 @@ std::vector<Eigen::Vector3d> MvblSolver::Surface(const MvblFrameResult& result) 
 }
 
 MvblFrameResult MvblSolver::SolveFrame(const FrameObservations& observations,
-                                       const MvblFrameResult* previous) const {
+                                       const MvblFrameResult* previous) {
   MvblFrameResult result;
   result.dofs = previous ? previous->dofs : character_.rest_dofs;
   result.translation = previous ? previous->translation : Eigen::Vector3d::Zero();
@@ -189,10 +189,16 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
   result->pose_seconds = Seconds(start);
 }
 
-void MvblSolver::SolveDeformation(const FrameObservations& observations,
-                                  MvblFrameResult* result) const {
+void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
-  FrameEnergy energy(character_, graph_, rig_, observations, options_.weights, kDeformationTerms);
+  if (observations.distance_fields.size() != static_cast<size_t>(rig_.Size()))
+    throw Error("mvbl: the deformation stage needs one mask per camera");
+  deformation_observations_ = observations;  // in place: the functors hold its address
+  if (!deformation_energy_) {
+    deformation_energy_ = std::make_unique<FrameEnergy>(
+        character_, graph_, rig_, deformation_observations_, options_.weights, kDeformationTerms);
+  }
+  FrameEnergy& energy = *deformation_energy_;
   std::copy(result->dofs.data(), result->dofs.data() + result->dofs.size(),
             energy.state().dofs.data());
   energy.state().translation = result->translation;
@@ -200,12 +206,12 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations,
             energy.state().node_euler.begin());
   std::copy(result->node_translation.begin(), result->node_translation.end(),
             energy.state().node_translation.begin());
-  energy.state().Update();
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_before[term] = cost;
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   solver.max_num_iterations = options_.deformation_iterations;
+  solver.minimizer_progress_to_stdout = std::getenv("DEEPCAP_DEBUG_SOLVE") != nullptr;
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &energy.problem(), &summary);

@@ -126,6 +126,109 @@ TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
   EXPECT_GE(checked, 15);  // most probes have a non-zero pull
 }
 
+TEST_F(DeformationCostsTest, CompactSilhouetteRowsKeepCostAndGradient) {
+  std::mt19937 rng(26);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  Randomize(&rng, 0.05, 8.0, &truth);
+  const FrameObservations observations = Observe(&truth, 6.0);
+  FrameState state(*character_, graph_, *rig_);
+  state.dofs = *pose_;
+  Randomize(&rng, 0.05, 8.0, &state);
+  state.Update();
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-6;
+  int overflowed = 0, checked = 0;
+  for (int vertex = 0; vertex < character_->mesh.NumVertices(); vertex += 7) {
+    int cameras = 0;
+    for (int c = 0; c < rig_->Size(); ++c) cameras += state.IsBoundary(c, vertex);
+    if (cameras < 2) continue;
+    std::vector<const double*> parameters;
+    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
+      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
+      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
+    }
+    const int blocks = static_cast<int>(parameters.size());
+    // Cost and gradient (J^T r per block) of a functor at the state.
+    auto cost_and_gradient = [&](const SilhouetteCost& cost, Eigen::VectorXd* gradient) {
+      const int rows = cost.num_residuals();
+      std::vector<double> r(rows);
+      std::vector<std::vector<double>> j(blocks, std::vector<double>(3 * rows));
+      std::vector<double*> jacobians;
+      for (auto& block : j) jacobians.push_back(block.data());
+      cost.Evaluate(parameters.data(), r.data(), jacobians.data());
+      gradient->setZero(3 * blocks);
+      double total = 0;
+      for (int row = 0; row < rows; ++row) {
+        total += r[row] * r[row];
+        for (int b = 0; b < blocks; ++b)
+          for (int k = 0; k < 3; ++k) (*gradient)[3 * b + k] += j[b][3 * row + k] * r[row];
+      }
+      return total;
+    };
+    const SilhouetteCost full(state, observations, vertex, 2.0);
+    Eigen::VectorXd full_gradient, compact_gradient;
+    const double full_cost = cost_and_gradient(full, &full_gradient);
+    // One row forces the root-sum-square overflow; four is the MVBL's layout.
+    for (int rows : {1, 4}) {
+      const SilhouetteCost compact(state, observations, vertex, 2.0, 1.0, rows);
+      ASSERT_EQ(compact.num_residuals(), rows);
+      EXPECT_NEAR(cost_and_gradient(compact, &compact_gradient), full_cost,
+                  1e-9 * std::max(1.0, full_cost));
+      EXPECT_LT((compact_gradient - full_gradient).norm(),
+                1e-9 * std::max(1.0, full_gradient.norm()));
+      overflowed += rows < cameras;
+      // The exact match above is the real check; the numeric one confirms it independently on a
+      // few vertices, at the 1e-3 that Ridders' steps across the bilinear field's cells allow.
+      if (full_cost > 0 && checked++ < 20) {
+        const std::vector<const ceres::Manifold*> manifolds = NoManifolds(compact);
+        ceres::GradientChecker checker(&compact, &manifolds, numeric);
+        ceres::GradientChecker::ProbeResults results;
+        EXPECT_TRUE(checker.Probe(parameters.data(), 1e-3, &results))
+            << "vertex " << vertex << ", " << rows << " rows: " << results.error_log;
+      }
+    }
+  }
+  EXPECT_GT(overflowed, 50);
+  EXPECT_GE(checked, 20);
+}
+
+TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
+  std::mt19937 rng(27);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  Randomize(&rng, 0.03, 5.0, &truth);
+  const FrameObservations observations = Observe(&truth, 5.0);
+  std::vector<double> euler(3 * graph_->NumNodes()), translation(3 * graph_->NumNodes());
+  std::normal_distribution<double> n;
+  for (double& a : euler) a = 0.05 * n(rng);
+  for (double& t : translation) t = 5.0 * n(rng);
+  std::map<LossTerm, double> full;
+  for (int rows : {0, 4}) {
+    LossWeights weights;
+    weights.arap = 0.5;  // a non-unit weight and the soft-L1 loss inside the per-term sums
+    weights.silhouette_rows = rows;
+    FrameEnergy energy(*character_, graph_, *rig_, observations, weights, kDeformationTerms);
+    energy.state().dofs = *pose_;
+    std::copy(euler.begin(), euler.end(), energy.state().node_euler.begin());
+    std::copy(translation.begin(), translation.end(), energy.state().node_translation.begin());
+    const std::map<LossTerm, double> costs = energy.CostPerTerm();
+    ASSERT_EQ(costs.size(), 3u);
+    double sum = 0;
+    for (const auto& [term, cost] : costs) {
+      EXPECT_GT(cost, 0.0) << "term " << term;
+      sum += cost;
+    }
+    const double total = energy.Evaluate(kNodeEulerGroup | kNodeTranslationGroup, nullptr);
+    EXPECT_NEAR(sum, total, 1e-9 * total);
+    if (rows == 0) {
+      full = costs;
+    } else {
+      for (const auto& [term, cost] : costs) EXPECT_NEAR(cost, full[term], 1e-9 * full[term]);
+    }
+  }
+}
+
 TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
   std::mt19937 rng(25);
   FrameState truth(*character_, graph_, *rig_);

@@ -1,6 +1,7 @@
 #include "solve/mvbl.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "eval/surface_metrics.h"
 #include "io/character_io.h"
@@ -17,10 +18,9 @@
 namespace deepcap {
 namespace {
 
-// As deepcap mvbl does: single-threaded BLAS for the sparse Cholesky, set before BLAS starts.
-const bool kSingleThreadedBlas = [] {
-  setenv("OMP_NUM_THREADS", "1", 0);
-  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+// As deepcap mvbl does: one OpenMP thread for the sparse Cholesky (SuiteSparse, OpenBLAS).
+const bool kOneOpenMpThread = [] {
+  omp_set_num_threads(1);
   return true;
 }();
 
@@ -36,7 +36,7 @@ TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
   const FramePoints truth = ReadFramePoints(seq + "/gt/landmarks3d.json");
   MvblOptions options;
   options.deformation_iterations = 8;
-  const MvblSolver solver(character, &graph, sequence.rig(), options);
+  MvblSolver solver(character, &graph, sequence.rig(), options);
   const DeformationLayer layer(character, graph);
   Rasterizer rasterizer;
   std::unique_ptr<MvblFrameResult> previous;

@@ -1,0 +1,96 @@
+// The MVBL's two stages on the DDC recipe (datasets/ddc_studio.json: 14 cameras, default noise),
+// frame after frame as `deepcap mvbl` runs them: each iteration fits the next of 12 consecutive
+// test frames from the previous solution (the first frame is solved once before timing). The
+// deformation stage uses the original's 852-node graph. One OpenMP thread, as the app sets.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "io/character_io.h"
+#include "io/mesh_io.h"
+#include "io/sequence.h"
+#include "solve/mvbl.h"
+#include "synth/synthesizer.h"
+#include "test_data.h"
+
+namespace deepcap {
+namespace {
+
+const std::string kDdc = std::string(DEEPCAP_SHARED_DIR) + "/data/ddc/";
+constexpr int kFrames = 12;
+
+struct DdcClip {
+  std::unique_ptr<Sequence> sequence;
+  std::unique_ptr<Character> character;
+  std::unique_ptr<EmbeddedGraph> graph;
+  std::vector<FrameObservations> observations;
+};
+
+const DdcClip& Clip() {
+  static const DdcClip clip = [] {
+    DdcClip c;
+    SynthOptions options;
+    options.recipe = testing::SourcePath("datasets/ddc_studio.json");
+    options.frames = "0:" + std::to_string(kFrames);
+    options.out = testing::TempDir("mvbl_benchmark") + "/seq";
+    RunSynth(options, nullptr);
+    c.sequence = std::make_unique<Sequence>(Sequence::Open(options.out));
+    CharacterOptions character_options;
+    character_options.landmarks_path = c.sequence->LandmarksPath();
+    c.character =
+        std::make_unique<Character>(LoadCharacter(c.sequence->CharacterPath(), character_options));
+    c.graph = std::make_unique<EmbeddedGraph>(BuildEmbeddedGraphFromGraphMesh(
+        c.character->mesh, ReadObj(kDdc + "ddc_graph.obj"), c.character->vertex_rigidity,
+        LandmarkRestPositions(*c.character)));
+    for (int frame : c.sequence->info().frames) {
+      FrameObservations o;
+      for (int cam = 0; cam < c.sequence->rig().Size(); ++cam) {
+        o.keypoints.push_back(c.sequence->ReadLandmarkDetections(
+            cam, frame, c.character->landmarks, -1, MissingKeypoints::kNoDetection));
+        o.distance_fields.emplace_back(c.sequence->ReadMask(cam, frame));
+      }
+      c.observations.push_back(std::move(o));
+    }
+    return c;
+  }();
+  return clip;
+}
+
+// Arg 0: pose stage only; 1: deformation stage only (from the true-ish pose of the pose stage).
+void BM_MvblStageDdc14Cameras(benchmark::State& state) {
+  if (!std::filesystem::exists(kDdc + "ddc.character")) {
+    state.SkipWithError("shared DDC data not found");
+    return;
+  }
+  omp_set_num_threads(1);
+  const DdcClip& clip = Clip();
+  const bool deformation = state.range(0) == 1;
+  MvblOptions options;
+  MvblSolver poser(*clip.character, nullptr, clip.sequence->rig(), options);
+  // Poses of all frames first, so the deformation stage's timing excludes the pose stage.
+  std::vector<MvblFrameResult> poses;
+  for (const FrameObservations& o : clip.observations)
+    poses.push_back(poser.SolveFrame(o, poses.empty() ? nullptr : &poses.back()));
+  options.pose_stage = !deformation;
+  options.deformation_stage = deformation;
+  MvblSolver solver(*clip.character, deformation ? clip.graph.get() : nullptr, clip.sequence->rig(),
+                    options);
+  MvblFrameResult previous = solver.SolveFrame(clip.observations[0], &poses[0]);
+  int f = 1;
+  for (auto _ : state) {
+    MvblFrameResult start = poses[f];
+    start.node_euler = previous.node_euler;
+    start.node_translation = previous.node_translation;
+    if (!deformation) start = previous;
+    previous = solver.SolveFrame(clip.observations[f], &start);
+    f = f + 1 < kFrames ? f + 1 : 1;
+  }
+}
+BENCHMARK(BM_MvblStageDdc14Cameras)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace deepcap
+
+BENCHMARK_MAIN();
