@@ -19,9 +19,9 @@ echo "== deepcap pose (CMU 01_01.bvh, its own skeleton) =="
 "$bin" pose --motion=/usr/share/assimp/models/BVH/01_01.bvh --frames=0:2752:500 \
   --joints_out="$out/cmu_joints.json"
 
-echo "== deepcap synth (cmu_bcn_studio, 20 test frames, 14 cameras) =="
+echo "== deepcap synth (cmu_bcn_studio: 60 test frames, every 10th of CMU 01_03's first 5 s; 14 cameras) =="
 rm -rf "$out/cmu_bcn_test"
-"$bin" synth --recipe=datasets/cmu_bcn_studio.json --split=test --frames=0:200:10 --out="$out/cmu_bcn_test"
+"$bin" synth --recipe=datasets/cmu_bcn_studio.json --split=test --frames=0:600:10 --out="$out/cmu_bcn_test"
 seq="$out/cmu_bcn_test"
 echo "== deepcap mvbl (pose and deformation stages) =="
 "$bin" mvbl --dataset="$seq" --out="$out/mvbl"
@@ -39,5 +39,17 @@ if [ -f "$ddc/ddc.character" ]; then
   echo "== deepcap pose (DDC, poseAngles.motion) =="
   "$bin" pose --character="$ddc/ddc.character" --motion="$ddc/skeletoolToGTPose/poseAngles.motion" \
     --frames=0:1000:100 --landmarks_out="$out/ddc_landmarks.json" --markers_out="$out/ddc_markers.json"
+  echo "== DDC: synth (ddc_studio, 20 test frames) -> mvbl (the original's 852-node graph) -> eval =="
+  rm -rf "$out/ddc_test"
+  "$bin" synth --recipe=datasets/ddc_studio.json --split=test --frames=0:200:10 --out="$out/ddc_test"
+  "$bin" build-graph --character="$ddc/ddc.character" --graph_mesh="$ddc/ddc_graph.obj" \
+    --out="$out/ddc.graph" > /dev/null
+  "$bin" mvbl --dataset="$out/ddc_test" --graph="$out/ddc.graph" --out="$out/ddc_mvbl"
+  mkdir -p "$out/ddc_skinned"
+  "$bin" pose --character="$ddc/ddc.character" --motion="$out/ddc_test/gt/motion.motion" \
+    --landmarks_out="$out/ddc_skinned/landmarks3d.json" \
+    --meshes_out="$out/ddc_skinned/meshes.meshes" > /dev/null
+  "$bin" eval --dataset="$out/ddc_test" --compare="$out/ddc_mvbl,$out/ddc_skinned" \
+    --labels=MVBL,true-pose-skinned --pose_every=1 --surface_every=1
 fi
 echo "demo: outputs in $out/"

@@ -66,6 +66,16 @@ class DeformationCostsTest : public ::testing::Test {
     return observations;
   }
 
+  // A silhouette functor's parameter blocks for a vertex: A_k, T_k of its nodes.
+  static std::vector<const double*> VertexParameters(const FrameState& state, int vertex) {
+    std::vector<const double*> parameters;
+    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
+      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
+      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
+    }
+    return parameters;
+  }
+
   static void Randomize(std::mt19937* rng, double angle, double mm, FrameState* state) {
     std::normal_distribution<double> n;
     for (double& a : state->node_euler) a = angle * n(*rng);
@@ -109,11 +119,7 @@ TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
     ASSERT_FALSE(boundary.empty());
     const int vertex = boundary[std::uniform_int_distribution<int>(0, boundary.size() - 1)(rng)];
     SilhouetteCost cost(state, observations, vertex, 2.0);
-    std::vector<const double*> parameters;
-    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
-      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
-      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
-    }
+    const std::vector<const double*> parameters = VertexParameters(state, vertex);
     const std::vector<const ceres::Manifold*> manifolds = NoManifolds(cost);
     ceres::GradientChecker checker(&cost, &manifolds, numeric);
     ceres::GradientChecker::ProbeResults results;
@@ -143,11 +149,7 @@ TEST_F(DeformationCostsTest, CompactSilhouetteRowsKeepCostAndGradient) {
     int cameras = 0;
     for (int c = 0; c < rig_->Size(); ++c) cameras += state.IsBoundary(c, vertex);
     if (cameras < 2) continue;
-    std::vector<const double*> parameters;
-    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
-      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
-      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
-    }
+    const std::vector<const double*> parameters = VertexParameters(state, vertex);
     const int blocks = static_cast<int>(parameters.size());
     // Cost and gradient (J^T r per block) of a functor at the state.
     auto cost_and_gradient = [&](const SilhouetteCost& cost, Eigen::VectorXd* gradient) {
@@ -267,11 +269,7 @@ TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
       if (best == vertex) expected += (state.projected(c)[vertex] - p).squaredNorm() / 900.0;
     }
     SilhouetteCost cost(state, observations, vertex, 1.0, 2.0);
-    std::vector<const double*> parameters;
-    for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
-      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
-      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
-    }
+    const std::vector<const double*> parameters = VertexParameters(state, vertex);
     std::vector<double> residuals(cost.num_residuals());
     cost.Evaluate(parameters.data(), residuals.data(), nullptr);
     const double pull_cost = residuals[4 * c + 1] * residuals[4 * c + 1] +
