@@ -10,11 +10,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/frame_selection.h"
 #include "io/deformation_io.h"
 #include "io/graph_io.h"
@@ -31,6 +33,10 @@
 DEFINE_string(stages, "pose,deform", "stages to run: pose, deform or both");
 DEFINE_string(shard, "", "i/n: fit only the i-th of n contiguous chunks of the frames");
 DEFINE_string(inputs, "", "merge: comma-separated mvbl output folders, in frame order");
+DEFINE_bool(resume, true,
+            "continue from OUT/mvbl_progress.jsonl, the frames a killed run already fitted");
+DEFINE_int32(stop_after_frames, -1,
+             "testing: stop after fitting this many frames, leaving the progress file");
 DEFINE_int32(pose_iterations, deepcap::MvblOptions().pose_iterations,
              "pose stage: solver iterations per reweighting round");
 DEFINE_bool(data_to_model, false,
@@ -92,6 +98,69 @@ nlohmann::json CostsToJson(const std::map<LossTerm, double>& costs) {
   return json;
 }
 
+// Progress of a run, one JSON line per fitted frame after a header naming what was asked, so a
+// killed run resumes where it stopped (a torn last line is dropped).
+constexpr const char* kProgressFormat = "deepcap mvbl progress v1";
+
+nlohmann::json ProgressHeader(const std::vector<int>& frames) {
+  return {{"format", kProgressFormat},
+          {"dataset", std::filesystem::absolute(FLAGS_dataset).lexically_normal().string()},
+          {"frames", frames},
+          {"cameras", FLAGS_cameras},
+          {"graph", FLAGS_graph},
+          {"stages", FLAGS_stages},
+          {"pose_iterations", FLAGS_pose_iterations},
+          {"deformation_iterations", FLAGS_deformation_iterations},
+          {"weights",
+           {FLAGS_silhouette_weight, FLAGS_arap_weight, FLAGS_keypoint_graph_weight,
+            FLAGS_data_to_model}}};
+}
+
+nlohmann::json ResultToJson(int frame, const MvblFrameResult& r, const nlohmann::json& report) {
+  return {{"frame", frame},
+          {"dofs", std::vector<double>(r.dofs.data(), r.dofs.data() + r.dofs.size())},
+          {"t", {r.translation.x(), r.translation.y(), r.translation.z()}},
+          {"A", r.node_euler},
+          {"T", r.node_translation},
+          {"report", report}};
+}
+
+// The frames already fitted: (result, report entry) in order, read from `path` when it was
+// written for the same request; the file is rewritten without a torn last line.
+std::vector<std::pair<MvblFrameResult, nlohmann::json>> ReadProgress(const std::string& path,
+                                                                     const nlohmann::json& header) {
+  std::vector<std::pair<MvblFrameResult, nlohmann::json>> done;
+  std::ifstream in(path);
+  if (!in) return done;
+  std::string line;
+  std::vector<std::string> kept;
+  if (!std::getline(in, line)) return done;
+  const nlohmann::json found = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (found != header)
+    throw Error(path +
+                ":1: expected the progress of this request (same dataset, frames, "
+                "cameras, graph, stages and settings); remove it or pass --resume=false");
+  kept.push_back(line);
+  const std::vector<int> frames = header["frames"];
+  while (std::getline(in, line) && done.size() < frames.size()) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("frame") || j["frame"] != frames[done.size()]) break;
+    MvblFrameResult r;
+    const std::vector<double> dofs = j["dofs"];
+    r.dofs = Eigen::Map<const Eigen::VectorXd>(dofs.data(), dofs.size());
+    const std::vector<double> t = j["t"];
+    r.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+    r.node_euler = j["A"].get<std::vector<double>>();
+    r.node_translation = j["T"].get<std::vector<double>>();
+    done.emplace_back(std::move(r), j["report"]);
+    kept.push_back(line);
+  }
+  WriteFileAtomically(path, [&](std::ostream& os) {
+    for (const std::string& k : kept) os << k << "\n";
+  });
+  return done;
+}
+
 }  // namespace
 
 int RunMvbl() {
@@ -143,8 +212,53 @@ int RunMvbl() {
   outputs.deformation.num_nodes = graph.NumNodes();
   outputs.report["frames"] = nlohmann::json::object();
   std::unique_ptr<MvblFrameResult> previous;
+  // Adds a fitted frame to the outputs: the DOFs, landmarks, surface, deformation, report.
+  auto record = [&](int frame, const MvblFrameResult& result, const nlohmann::json& entry) {
+    outputs.motion.frame_ids.push_back(frame);
+    outputs.motion.frames.push_back(result.dofs);
+    const std::vector<Eigen::Vector3d> landmarks = solver.Landmarks(result);
+    NamedPoints& named = outputs.landmarks[frame];
+    for (int m = 0; m < character.landmarks.Size(); ++m)
+      named.emplace_back(character.landmarks.landmarks[m].name, landmarks[m]);
+    if (graph_ptr) {
+      NodeDeformation d;
+      d.euler =
+          Eigen::Map<const Eigen::VectorXd>(result.node_euler.data(), result.node_euler.size());
+      d.translation = Eigen::Map<const Eigen::VectorXd>(result.node_translation.data(),
+                                                        result.node_translation.size());
+      outputs.deformation.frames[frame] = d;
+    }
+    outputs.meshes.frame_ids.push_back(frame);
+    outputs.meshes.frames.push_back(solver.Surface(result));
+    outputs.report["frames"][std::to_string(frame)] = entry;
+    previous = std::make_unique<MvblFrameResult>(result);
+  };
+
+  std::filesystem::create_directories(FLAGS_out);
+  const std::string progress_path = FLAGS_out + "/mvbl_progress.jsonl";
+  const nlohmann::json header = ProgressHeader(frames);
+  size_t resumed = 0;
+  if (FLAGS_resume) {
+    for (const auto& [result, entry] : ReadProgress(progress_path, header))
+      record(frames[resumed++], result, entry);
+    if (resumed > 0) std::fprintf(stderr, "mvbl: resuming after %zu fitted frames\n", resumed);
+  }
+  std::ofstream progress;
+  if (resumed == 0) {
+    progress.open(progress_path, std::ios::trunc);
+    progress << header.dump() << "\n";
+  } else {
+    progress.open(progress_path, std::ios::app);
+  }
+  if (!progress) throw Error(progress_path + ": cannot write the progress file");
+
   const auto start = std::chrono::steady_clock::now();
-  for (size_t k = 0; k < frames.size(); ++k) {
+  for (size_t k = resumed; k < frames.size(); ++k) {
+    if (FLAGS_stop_after_frames >= 0 &&
+        k - resumed == static_cast<size_t>(FLAGS_stop_after_frames)) {
+      std::printf("mvbl: stopped after %d frames; rerun to resume\n", FLAGS_stop_after_frames);
+      return 0;
+    }
     const int frame = frames[k];
     FrameObservations observations;
     for (int c = 0; c < sequence.rig().Size(); ++c) {
@@ -157,25 +271,7 @@ int RunMvbl() {
       }
     }
     const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
-    // The solution as DOFs with the translation folded into the root, and its surface.
-    outputs.motion.frame_ids.push_back(frame);
-    outputs.motion.frames.push_back(result.dofs);
-    const std::vector<Eigen::Vector3d> landmarks = solver.Landmarks(result);
-    NamedPoints& named = outputs.landmarks[frame];
-    for (int m = 0; m < character.landmarks.Size(); ++m)
-      named.emplace_back(character.landmarks.landmarks[m].name, landmarks[m]);
-    std::vector<Eigen::Vector3d> vertices = solver.Surface(result);
-    if (graph_ptr) {
-      NodeDeformation d;
-      d.euler =
-          Eigen::Map<const Eigen::VectorXd>(result.node_euler.data(), result.node_euler.size());
-      d.translation = Eigen::Map<const Eigen::VectorXd>(result.node_translation.data(),
-                                                        result.node_translation.size());
-      outputs.deformation.frames[frame] = d;
-    }
-    outputs.meshes.frame_ids.push_back(frame);
-    outputs.meshes.frames.push_back(std::move(vertices));
-    outputs.report["frames"][std::to_string(frame)] = {
+    const nlohmann::json entry = {
         {"cost_before", CostsToJson(result.cost_before)},
         {"cost_after", CostsToJson(result.cost_after)},
         {"translation_mm",
@@ -184,15 +280,19 @@ int RunMvbl() {
         {"deformation_iterations", result.deformation_iterations},
         {"pose_seconds", result.pose_seconds},
         {"deformation_seconds", result.deformation_seconds}};
-    previous = std::make_unique<MvblFrameResult>(result);
+    progress << ResultToJson(frame, result, entry).dump() << "\n" << std::flush;
+    record(frame, result, entry);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const size_t fitted = k + 1 - resumed;
     std::fprintf(stderr, "mvbl: %zu/%zu frames, %.2f s/frame, ETA %.0f s\n", k + 1, frames.size(),
-                 seconds / (k + 1), seconds / (k + 1) * (frames.size() - k - 1));
+                 seconds / fitted, seconds / fitted * (frames.size() - k - 1));
   }
   outputs.report["note"] =
       "motion.motion holds the DOFs; the global translation t is in translation_mm";
   WriteOutputs(FLAGS_out, outputs);
+  progress.close();
+  std::filesystem::remove(progress_path);  // the outputs are complete
   std::printf("mvbl: %zu frames written to %s\n", frames.size(), FLAGS_out.c_str());
   return 0;
 }

@@ -87,6 +87,19 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
   "$bin" check-labels --dataset="$tmp/seq" --out="$tmp/labels.json" > "$tmp/labels.txt"
   check "check-labels report" [ "$(json_value "$tmp/labels.json" "['cameras'].__len__()")" = 2 ]
   check "check-labels table" grep -q "cam01" "$tmp/labels.txt"
+  # Resuming: a run stopped after one frame, with a torn line appended as a kill would leave it,
+  # finishes with the same outputs as an uninterrupted run; another request's progress is refused.
+  "$bin" mvbl --dataset="$tmp/seq" --out="$tmp/r1" > /dev/null 2>&1
+  "$bin" mvbl --dataset="$tmp/seq" --out="$tmp/r2" --stop_after_frames=1 > /dev/null 2>&1
+  check "mvbl progress kept" [ "$(grep -c . "$tmp/r2/mvbl_progress.jsonl")" = 2 ]
+  printf '{"frame": 1, "dofs": [0.1' >> "$tmp/r2/mvbl_progress.jsonl"
+  "$bin" mvbl --dataset="$tmp/seq" --out="$tmp/r2" > /dev/null 2>&1
+  check "mvbl resume" cmp -s "$tmp/r1/meshes.meshes" "$tmp/r2/meshes.meshes"
+  check "mvbl resume motion" cmp -s "$tmp/r1/motion.motion" "$tmp/r2/motion.motion"
+  check "mvbl progress removed" [ ! -e "$tmp/r2/mvbl_progress.jsonl" ]
+  "$bin" mvbl --dataset="$tmp/seq" --out="$tmp/r3" --stop_after_frames=1 > /dev/null 2>&1
+  check "mvbl other progress" fails_with "progress of this request" \
+    "$bin" mvbl --dataset="$tmp/seq" --stages=pose --out="$tmp/r3"
   check "mvbl bad shard" fails_with "--shard" "$bin" mvbl --dataset="$tmp/seq" --shard=2/2 --out="$tmp/m2"
   check "mvbl unknown camera" fails_with "cam99" "$bin" mvbl --dataset="$tmp/seq" --cameras=cam99 --out="$tmp/m3"
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
