@@ -1,6 +1,6 @@
 // deepcap mvbl --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,NAME,...] [--graph=GRAPH]
 //              [--stages=pose,deform] [--shard=i/n] [--pose_iterations=N]
-//              [--deformation_iterations=N] --out=OUT
+//              [--deformation_iterations=N] [--refine_iterations=N] --out=OUT
 // Multi-view baseline over a sequence (lib/solve/mvbl.h). Writes OUT/motion.motion,
 // OUT/deformation.json, OUT/meshes.meshes, OUT/landmarks3d.json and OUT/report.json.
 // --shard=i/n fits the i-th (0-based) of n contiguous chunks of the selected frames, so a
@@ -41,11 +41,17 @@ DEFINE_int32(pose_iterations, deepcap::MvblOptions().pose_iterations,
              "pose stage: solver iterations per reweighting round");
 DEFINE_bool(data_to_model, false,
             "deformation stage: add the original's data-to-model silhouette pull (mask contours)");
+DEFINE_double(keypoint_weight, deepcap::MvblOptions().weights.keypoint,
+              "L_kp weight in the pose stage");
 DEFINE_double(silhouette_weight, deepcap::MvblOptions().weights.silhouette,
               "deformation stage: L_sil weight");
 DEFINE_double(arap_weight, deepcap::MvblOptions().weights.arap, "deformation stage: L_arap weight");
 DEFINE_double(keypoint_graph_weight, deepcap::MvblOptions().weights.keypoint_graph,
               "deformation stage: L_kpg weight");
+DEFINE_int32(refine_iterations, 0,
+             "joint refinement of DOFs, t, A and T over all five terms after both stages (0: off)");
+DEFINE_double(refine_keypoint_weight, deepcap::MvblOptions().refinement_keypoint_weight,
+              "L_kp weight in the joint refinement");
 DEFINE_int32(deformation_iterations, deepcap::MvblOptions().deformation_iterations,
              "deformation stage: solver iterations per frame");
 DECLARE_string(dataset);
@@ -111,9 +117,11 @@ nlohmann::json ProgressHeader(const std::vector<int>& frames) {
           {"stages", FLAGS_stages},
           {"pose_iterations", FLAGS_pose_iterations},
           {"deformation_iterations", FLAGS_deformation_iterations},
+          {"refine_iterations", FLAGS_refine_iterations},
+          {"refine_keypoint_weight", FLAGS_refine_keypoint_weight},
           {"weights",
-           {FLAGS_silhouette_weight, FLAGS_arap_weight, FLAGS_keypoint_graph_weight,
-            FLAGS_data_to_model}}};
+           {FLAGS_keypoint_weight, FLAGS_silhouette_weight, FLAGS_arap_weight,
+            FLAGS_keypoint_graph_weight, FLAGS_data_to_model}}};
 }
 
 nlohmann::json ResultToJson(int frame, const MvblFrameResult& r, const nlohmann::json& report) {
@@ -178,7 +186,11 @@ int RunMvbl() {
     throw Error("--pose_iterations, --deformation_iterations: expected at least 1");
   options.pose_iterations = FLAGS_pose_iterations;
   options.deformation_iterations = FLAGS_deformation_iterations;
+  if (FLAGS_refine_iterations < 0) throw Error("--refine_iterations: expected 0 or more");
+  options.refinement_iterations = FLAGS_refine_iterations;
+  options.refinement_keypoint_weight = FLAGS_refine_keypoint_weight;
   options.weights.data_to_model = FLAGS_data_to_model;
+  options.weights.keypoint = FLAGS_keypoint_weight;
   options.weights.silhouette = FLAGS_silhouette_weight;
   options.weights.arap = FLAGS_arap_weight;
   options.weights.keypoint_graph = FLAGS_keypoint_graph_weight;
@@ -279,7 +291,9 @@ int RunMvbl() {
         {"pose_iterations", result.pose_iterations},
         {"deformation_iterations", result.deformation_iterations},
         {"pose_seconds", result.pose_seconds},
-        {"deformation_seconds", result.deformation_seconds}};
+        {"deformation_seconds", result.deformation_seconds},
+        {"refinement_iterations", result.refinement_iterations},
+        {"refinement_seconds", result.refinement_seconds}};
     progress << ResultToJson(frame, result, entry).dump() << "\n" << std::flush;
     record(frame, result, entry);
     const double seconds =

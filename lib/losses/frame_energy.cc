@@ -21,6 +21,7 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
     throw Error("frame energy: deformation terms need a graph");
   state_ = std::make_unique<FrameState>(character, graph, rig);
   state_->depth_aware_boundary = weights.depth_aware_boundary;
+  state_->pose_derivatives = weights.couple_pose;
   if (weights.data_to_model) {
     if (static_cast<int>(observations.contours.size()) != rig.Size())
       throw Error(
@@ -53,20 +54,16 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
         blocks.push_back(euler_block(graph->vertex_node[e]));
         blocks.push_back(node_translation_block(graph->vertex_node[e]));
       }
+      if (weights.couple_pose) blocks.insert(blocks.end(), {dofs_block(), translation_block()});
       AddBlock(kSilhouetteTerm,
                new SilhouetteCost(*state_, observations, i, weights.silhouette,
-                                  weights.data_to_model_weight, weights.silhouette_rows),
+                                  weights.data_to_model_weight, weights.silhouette_rows,
+                                  weights.couple_pose),
                nullptr, blocks);
     }
   }
   if (terms & kKeypointGraphTerm) {
-    for (int m = 0; m < character.landmarks.Size(); ++m) {
-      const int g = graph->landmark_node[m];
-      AddBlock(kKeypointGraphTerm,
-               MakeKeypointGraphCost(*state_, observations, m, weights.keypoint_graph, lambda[m])
-                   .release(),
-               nullptr, {euler_block(g), node_translation_block(g)});
-    }
+    for (int m = 0; m < character.landmarks.Size(); ++m) AddKeypointGraphBlock(m, lambda[m]);
   }
   if (terms & kArapTerm) {
     for (int e = 0; e < graph->NumEdges(); ++e) {
@@ -84,6 +81,17 @@ FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph,
 void FrameEnergy::AddBlock(LossTerm term, ceres::CostFunction* cost, ceres::LossFunction* loss,
                            const std::vector<double*>& blocks) {
   blocks_by_term_[term].push_back(problem_->AddResidualBlock(cost, loss, blocks));
+}
+
+void FrameEnergy::AddKeypointGraphBlock(int landmark, double lambda) {
+  const int g = graph_->landmark_node[landmark];
+  std::vector<double*> blocks = {euler_block(g), node_translation_block(g)};
+  if (weights_.couple_pose) blocks.insert(blocks.end(), {dofs_block(), translation_block()});
+  AddBlock(kKeypointGraphTerm,
+           MakeKeypointGraphCost(*state_, observations_, landmark, weights_.keypoint_graph, lambda,
+                                 weights_.couple_pose)
+               .release(),
+           nullptr, blocks);
 }
 
 std::vector<double*> FrameEnergy::Blocks(unsigned groups) {
@@ -150,6 +158,10 @@ std::map<LossTerm, double> FrameEnergy::CostPerTerm() {
   return costs;
 }
 
+void FrameEnergy::ObservationsChanged() {
+  if (keypoint_cost_) keypoint_cost_->SetDetections(observations_.keypoints);
+}
+
 void FrameEnergy::SetLandmarkWeights(const std::vector<double>& lambda) {
   if (static_cast<int>(lambda.size()) != character_.landmarks.Size())
     throw Error("frame energy: expected one landmark weight per landmark");
@@ -160,13 +172,7 @@ void FrameEnergy::SetLandmarkWeights(const std::vector<double>& lambda) {
     for (ceres::ResidualBlockId id : blocks_by_term_[kKeypointGraphTerm])
       problem_->RemoveResidualBlock(id);
     blocks_by_term_[kKeypointGraphTerm].clear();
-    for (int m = 0; m < character_.landmarks.Size(); ++m) {
-      const int g = graph_->landmark_node[m];
-      AddBlock(kKeypointGraphTerm,
-               MakeKeypointGraphCost(*state_, observations_, m, weights_.keypoint_graph, lambda[m])
-                   .release(),
-               nullptr, {euler_block(g), node_translation_block(g)});
-    }
+    for (int m = 0; m < character_.landmarks.Size(); ++m) AddKeypointGraphBlock(m, lambda[m]);
   }
 }
 

@@ -51,6 +51,9 @@ struct LossWeights {
   // Residual rows per silhouette block: 0 = one per camera (times 4 with data-to-model), else the
   // compact layout of SilhouetteCost (same cost and gradient, far fewer zero rows to factor).
   int silhouette_rows = 0;
+  // Joint refinement: the silhouette and keypoint-graph blocks also take the DOFs and t, with
+  // the pose derivatives of the node skinning (FrameState::pose_derivatives).
+  bool couple_pose = false;
 };
 
 class FrameEnergy {
@@ -79,12 +82,17 @@ class FrameEnergy {
   // Cost of each term at the current parameters.
   std::map<LossTerm, double> CostPerTerm();
 
+  // The observations passed at construction were changed in place (the next frame of a reused
+  // energy: same cameras, same landmarks); the functors that copy detections re-read them.
+  void ObservationsChanged();
+
   // lambda_m of the keypoint and keypoint-graph terms; takes effect at the next evaluation.
   void SetLandmarkWeights(const std::vector<double>& lambda);
 
  private:
   void AddBlock(LossTerm term, ceres::CostFunction* cost, ceres::LossFunction* loss,
                 const std::vector<double*>& blocks);
+  void AddKeypointGraphBlock(int landmark, double lambda);
 
   const Character& character_;
   const EmbeddedGraph* graph_;

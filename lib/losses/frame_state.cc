@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include <ceres/jet.h>
+
+#include "layers/skinning.h"
 #include "model/kinematics.h"
 #include "render/boundary_vertices.h"
 
@@ -36,12 +39,60 @@ FrameState::FrameState(const Character& character, const EmbeddedGraph* graph, c
   coverage_.resize(cameras);
 }
 
-void FrameState::PrepareForEvaluation(bool /*evaluate_jacobians*/, bool new_evaluation_point) {
+void FrameState::PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) {
   if (new_evaluation_point || evaluations_ == 0) Update();
+  if (evaluate_jacobians && pose_derivatives && !pose_derivatives_current_) UpdatePoseDerivatives();
+}
+
+void FrameState::UpdatePoseDerivatives() {
+  if (!graph_) return;
+  using Jet = ceres::Jet<double, 8>;
+  const int num_dofs = static_cast<int>(dofs.size()), num_nodes = graph_->NumNodes();
+  std::vector<int> all;
+  if (derivative_dofs.empty()) {
+    for (int d = 0; d < num_dofs; ++d) all.push_back(d);
+  }
+  const std::vector<int>& wanted = derivative_dofs.empty() ? all : derivative_dofs;
+  node_skinning_jacobian_.resize(num_nodes);
+  for (auto& j : node_skinning_jacobian_) j.setZero(12, num_dofs);
+  std::vector<Jet> dofs_jet(num_dofs);
+  std::vector<RigidTransform<Jet>> world_from_joint, bones;
+  std::vector<DualQuaternion<Jet>> bone_dqs;
+  const Skin& skin = character_.skin;
+  for (size_t first = 0; first < wanted.size(); first += 8) {
+    for (int d = 0; d < num_dofs; ++d) dofs_jet[d] = Jet(dofs[d]);
+    const int chunk = std::min<int>(8, static_cast<int>(wanted.size() - first));
+    for (int i = 0; i < chunk; ++i) dofs_jet[wanted[first + i]].v[i] = 1.0;
+    ComputeWorldFromJoint(character_.skeleton, dofs_jet.data(), &world_from_joint);
+    ComputeBoneTransforms(skin, world_from_joint, layer_->rest_joint_from_world(), &bones);
+    ComputeBoneDualQuaternions(bones, &bone_dqs);
+    for (int k = 0; k < num_nodes; ++k) {
+      const RigidTransform<Jet> s = BlendDualQuaternions(skin, graph_->node_vertex[k], bone_dqs);
+      Eigen::Matrix<double, 12, Eigen::Dynamic>& j = node_skinning_jacobian_[k];
+      for (int i = 0; i < chunk; ++i) {
+        const int d = wanted[first + i];
+        for (int c = 0; c < 3; ++c) {
+          for (int r = 0; r < 3; ++r) j(r + 3 * c, d) = s.rotation(r, c).v[i];
+          j(9 + c, d) = s.translation[c].v[i];
+        }
+      }
+    }
+  }
+  pose_derivatives_current_ = true;
+}
+
+void FrameState::AddNodePointJacobian(int k, double w, const Eigen::Vector3d& y,
+                                      Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian) const {
+  const Eigen::Matrix<double, 12, Eigen::Dynamic>& j = node_skinning_jacobian_[k];
+  for (int r = 0; r < 3; ++r) {
+    jacobian->row(r) +=
+        w * (y[0] * j.row(r) + y[1] * j.row(r + 3) + y[2] * j.row(r + 6) + j.row(9 + r));
+  }
 }
 
 void FrameState::Update() {
   ++evaluations_;
+  pose_derivatives_current_ = false;
   ComputeWorldFromJoint(character_.skeleton, dofs.data(), &world_from_joint_);
   const int n = character_.mesh.NumVertices();
   if (layer_) {

@@ -40,8 +40,17 @@ class FrameState final : public ceres::EvaluationCallback {
   double data_to_model_radius_px = 30.0;
   double depth_tolerance_mm = 20.0;
 
+  // Joint refinement: also provide the derivatives of every node's skinning transform with
+  // respect to the DOFs listed in `derivative_dofs` (all DOFs when empty; the others get zero),
+  // evaluated whenever Ceres asks for Jacobians at a new point.
+  bool pose_derivatives = false;
+  std::vector<int> derivative_dofs;
+
   // Re-evaluates the model at the current parameters.
   void Update();
+  // Re-evaluates the node skinning derivatives at the current DOFs (forward-mode Jets through
+  // the forward kinematics and the dual-quaternion blend).
+  void UpdatePoseDerivatives();
   void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override;
 
   const Character& character() const { return character_; }
@@ -62,6 +71,10 @@ class FrameState final : public ceres::EvaluationCallback {
   const Eigen::Matrix3d& vertex_skinning_rotation(int i) const { return vertex_skinning_[i]; }
   // sum_k w_ik t_sk,k + t: with the rotation above, V_i = S_i Y_i + s_i (Eq. 10, then t).
   const Eigen::Vector3d& vertex_skinning_translation(int i) const { return vertex_skinning_t_[i]; }
+  // J += w (dR_sk,k/d dofs * y + dt_sk,k/d dofs), J 3 x NumDofs: how the point y, carried by
+  // node k's skinning transform with weight w, moves with the DOFs (after UpdatePoseDerivatives).
+  void AddNodePointJacobian(int k, double w, const Eigen::Vector3d& y,
+                            Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian) const;
   // dR(A_k)/dA_k[c] for c = 0, 1, 2.
   const Eigen::Matrix3d& node_rotation_derivative(int k, int c) const {
     return node_rotation_derivative_[3 * k + c];
@@ -89,6 +102,9 @@ class FrameState final : public ceres::EvaluationCallback {
   std::vector<Eigen::Matrix3d> vertex_skinning_;
   std::vector<Eigen::Vector3d> vertex_skinning_t_;
   std::vector<Eigen::Matrix3d> node_rotation_derivative_;
+  // Per node, 12 x NumDofs: rows 0-8 dR_sk,k (column-major), rows 9-11 dt_sk,k.
+  std::vector<Eigen::Matrix<double, 12, Eigen::Dynamic>> node_skinning_jacobian_;
+  bool pose_derivatives_current_ = false;
   std::vector<std::vector<Eigen::Vector2d>> projected_;
   std::vector<std::vector<double>> vertex_depth_;
   std::vector<std::vector<int>> boundary_;

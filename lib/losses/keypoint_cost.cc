@@ -31,6 +31,36 @@ Scratch& GetScratch() {
 
 }  // namespace
 
+void KeypointCost::CopyDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints) {
+  const int num_cameras = NumCameras(), num_landmarks = NumLandmarks();
+  if (static_cast<int>(keypoints.size()) != num_cameras) {
+    throw Error("KeypointCost: expected keypoints for " + std::to_string(num_cameras) +
+                " cameras, found " + std::to_string(keypoints.size()));
+  }
+  detections_.resize(num_cameras * num_landmarks);
+  sigma_.resize(num_cameras * num_landmarks);
+  for (int c = 0; c < num_cameras; ++c) {
+    if (static_cast<int>(keypoints[c].size()) != num_landmarks) {
+      throw Error("KeypointCost: camera " + cameras_[c].name + ": expected " +
+                  std::to_string(num_landmarks) + " keypoints, found " +
+                  std::to_string(keypoints[c].size()));
+    }
+    for (int m = 0; m < num_landmarks; ++m) {
+      const Eigen::Vector3d& k = keypoints[c][m];
+      detections_[c * num_landmarks + m] = k.head<2>();
+      // A non-finite detection counts as missing (the global alignment skips it too).
+      sigma_[c * num_landmarks + m] = k.allFinite() ? EffectiveConfidence(k[2]) : 0.0;
+    }
+  }
+  UpdateScales();
+}
+
+void KeypointCost::SetDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints) {
+  if (options_.translation != KeypointTranslation::kTranslationBlock)
+    throw Error("KeypointCost: new detections need the translation-block mode");
+  CopyDetections(keypoints);
+}
+
 KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmarks, const Rig& rig,
                            const FrameObservations& observations,
                            const KeypointCostOptions& options)
@@ -45,23 +75,8 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
                 " cameras, found " + std::to_string(observations.keypoints.size()));
   }
   if (!(options.weight >= 0.0)) throw Error("KeypointCost: expected a non-negative weight");
-  detections_.resize(num_cameras * num_landmarks);
-  sigma_.resize(num_cameras * num_landmarks);
-  for (int c = 0; c < num_cameras; ++c) {
-    if (static_cast<int>(observations.keypoints[c].size()) != num_landmarks) {
-      throw Error("KeypointCost: camera " + cameras_[c].name + ": expected " +
-                  std::to_string(num_landmarks) + " keypoints, found " +
-                  std::to_string(observations.keypoints[c].size()));
-    }
-    for (int m = 0; m < num_landmarks; ++m) {
-      const Eigen::Vector3d& k = observations.keypoints[c][m];
-      detections_[c * num_landmarks + m] = k.head<2>();
-      // A non-finite detection counts as missing (the global alignment skips it too).
-      sigma_[c * num_landmarks + m] = k.allFinite() ? EffectiveConfidence(k[2]) : 0.0;
-    }
-  }
   lambda_.assign(num_landmarks, 1.0);
-  UpdateScales();
+  CopyDetections(observations.keypoints);
 
   set_num_residuals(2 * num_cameras * num_landmarks);
   mutable_parameter_block_sizes()->push_back(skeleton.NumDofs());

@@ -57,6 +57,9 @@ class KeypointCost final : public ceres::CostFunction {
   // solves or evaluations, never while Ceres evaluates the cost.
   void SetLandmarkWeights(const std::vector<double>& lambda);
   const std::vector<double>& landmark_weights() const { return lambda_; }
+  // New detections (same cameras and landmarks), e.g. the next frame's, for a reused problem.
+  // Translation-block mode only (the global alignment was computed from the first detections).
+  void SetDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints);
 
   // P_m (world mm) for the parameters Evaluate takes; the translation used goes to *translation.
   void LandmarksInWorld(double const* const* parameters, std::vector<Eigen::Vector3d>* landmarks,
@@ -64,6 +67,7 @@ class KeypointCost final : public ceres::CostFunction {
 
  private:
   void UpdateScales();
+  void CopyDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints);
 
   const Skeleton& skeleton_;
   LandmarkSet landmarks_;

@@ -5,6 +5,9 @@
 // 2 per camera, zero for missing detections (sigma < 0.4). (S_g, s_g) is the node's skinning
 // transform at the FrameState's pose (fixed in the deformation stage).
 // Parameter blocks: A_g, T_g (3 each). Autodiff (fixed-size blocks, 2C residuals).
+// With `with_pose` (the joint refinement): blocks A_g, T_g, the DOFs, t; analytic Jacobians, the
+// DOF one from the FrameState's node skinning derivatives (FrameState::pose_derivatives), so the
+// DOF block must be the state's own storage, as in a FrameEnergy; t is read from its block.
 #pragma once
 
 #include <ceres/cost_function.h>
@@ -20,6 +23,7 @@ namespace deepcap {
 std::unique_ptr<ceres::CostFunction> MakeKeypointGraphCost(const FrameState& state,
                                                            const FrameObservations& observations,
                                                            int landmark, double weight,
-                                                           double lambda = 1.0);
+                                                           double lambda = 1.0,
+                                                           bool with_pose = false);
 
 }  // namespace deepcap

@@ -8,14 +8,16 @@
 namespace deepcap {
 
 SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations& observations,
-                               int vertex, double weight, double data_to_model_weight, int rows)
+                               int vertex, double weight, double data_to_model_weight, int rows,
+                               bool with_pose)
     : state_(state),
       observations_(observations),
       vertex_(vertex),
       sqrt_weight_(std::sqrt(weight)),
       sqrt_data_to_model_weight_(std::sqrt(data_to_model_weight)),
       stride_(state.contours ? 4 : 1),
-      compact_(rows > 0) {
+      compact_(rows > 0),
+      with_pose_(with_pose) {
   const EmbeddedGraph* graph = state.graph();
   if (!graph) throw Error("silhouette cost: needs an embedded graph");
   if (static_cast<int>(observations.distance_fields.size()) != state.rig().Size())
@@ -24,6 +26,10 @@ SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations&
   for (int e = graph->vertex_begin[vertex]; e < graph->vertex_begin[vertex + 1]; ++e) {
     mutable_parameter_block_sizes()->push_back(3);  // A_k
     mutable_parameter_block_sizes()->push_back(3);  // T_k
+  }
+  if (with_pose) {
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(state.dofs.size()));
+    mutable_parameter_block_sizes()->push_back(3);  // t
   }
 }
 
@@ -50,8 +56,9 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   std::fill(residuals, residuals + rows, 0.0);
   if (!any_boundary) {  // the common case: nothing to pull
     if (jacobians) {
-      for (int b = 0; b < 2 * count; ++b)
-        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 3 * rows, 0.0);
+      const std::vector<int32_t>& sizes = parameter_block_sizes();
+      for (size_t b = 0; b < sizes.size(); ++b)
+        if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + sizes[b] * rows, 0.0);
     }
     return true;
   }
@@ -66,10 +73,13 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
          (EulerZYXToRotationMatrix(parameters[2 * e]) * (rest - g) + g + t);
   }
   const Eigen::Matrix3d& skinning = state_.vertex_skinning_rotation(vertex_);
-  const Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
+  Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
+  const int pose_block = 2 * count, translation_block = 2 * count + 1;
+  if (with_pose_)  // t from its parameter block (the state's is folded into the skinning's)
+    v += Eigen::Map<const Eigen::Vector3d>(parameters[translation_block]) - state_.translation;
 
-  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = Eigen::MatrixXd::Zero(rows, 3);
-  // Places residual r with row Jacobian d (w.r.t. y): at `row` in the full layout, else in the
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dv = Eigen::MatrixXd::Zero(rows, 3);
+  // Places residual r with row Jacobian d (w.r.t. v): at `row` in the full layout, else in the
   // next compact row, the last one collecting the root-sum-square of the overflow.
   int next = 0;
   double overflow_squared = 0.0;
@@ -77,10 +87,10 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   auto emit = [&](int row, double r, const Eigen::RowVector3d& d) {
     if (!compact_) {
       residuals[row] = r;
-      dr_dy.row(row) = d;
+      dr_dv.row(row) = d;
     } else if (next < rows - 1) {
       residuals[next] = r;
-      dr_dy.row(next++) = d;
+      dr_dv.row(next++) = d;
     } else {
       overflow_squared += r * r;
       overflow_gradient += r * d;
@@ -90,30 +100,30 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
     if (!state_.IsBoundary(c, vertex_)) continue;
     const Camera& camera = state_.rig().cameras[c];
     const Eigen::Vector2d pixel = camera.Project<double>(v);
-    const Eigen::Matrix<double, 2, 3> dpixel_dy =
-        jacobians ? Eigen::Matrix<double, 2, 3>(camera.ProjectJacobian(v) * skinning)
-                  : Eigen::Matrix<double, 2, 3>::Zero();
+    const Eigen::Matrix<double, 2, 3> dpixel_dv =
+        jacobians ? camera.ProjectJacobian(v) : Eigen::Matrix<double, 2, 3>::Zero();
     const DistanceField& field = observations_.distance_fields[c];
     const double scale = sqrt_weight_ * DirectionalWeight(state_, field, c, vertex_);
     if (scale != 0.0) {
       Eigen::Vector2d gradient;
       const double r = scale * field.ValueAndGradient(pixel, &gradient);
-      emit(stride_ * c, r, scale * gradient.transpose() * dpixel_dy);
+      emit(stride_ * c, r, scale * gradient.transpose() * dpixel_dv);
     }
     if (const FrameState::ContourPull* pull = state_.Pull(c, vertex_)) {
       const double s = sqrt_data_to_model_weight_ / state_.data_to_model_radius_px;
       const double sn = s * std::sqrt(static_cast<double>(pull->count));
-      emit(stride_ * c + 1, sn * (pixel.x() - pull->mean.x()), sn * dpixel_dy.row(0));
-      emit(stride_ * c + 2, sn * (pixel.y() - pull->mean.y()), sn * dpixel_dy.row(1));
+      emit(stride_ * c + 1, sn * (pixel.x() - pull->mean.x()), sn * dpixel_dv.row(0));
+      emit(stride_ * c + 2, sn * (pixel.y() - pull->mean.y()), sn * dpixel_dv.row(1));
       emit(stride_ * c + 3, s * std::sqrt(std::max(pull->spread, 0.0)), Eigen::RowVector3d::Zero());
     }
   }
   if (overflow_squared > 0.0) {
     const double root = std::sqrt(overflow_squared);
     residuals[rows - 1] = root;
-    dr_dy.row(rows - 1) = overflow_gradient / root;
+    dr_dv.row(rows - 1) = overflow_gradient / root;
   }
   if (!jacobians) return true;
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = dr_dv * skinning;
   Eigen::Matrix3d derivatives[3];
   for (int e = 0; e < count; ++e) {
     const int k = graph.vertex_node[begin + e];
@@ -130,6 +140,20 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1],
                                                                             rows, 3) = w * dr_dy;
     }
+  }
+  if (with_pose_ && jacobians[translation_block]) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+        jacobians[translation_block], rows, 3) = dr_dv;
+  }
+  if (with_pose_ && jacobians[pose_block]) {
+    // v = sum_k w_k (R_sk,k y + t_sk,k) + t, so dv/d dofs = sum_k w_k (dR_sk,k y + dt_sk,k).
+    const int num_dofs = static_cast<int>(state_.dofs.size());
+    Eigen::Matrix<double, 3, Eigen::Dynamic> dv_ddofs = Eigen::MatrixXd::Zero(3, num_dofs);
+    for (int e = 0; e < count; ++e)
+      state_.AddNodePointJacobian(graph.vertex_node[begin + e], graph.vertex_weight[begin + e], y,
+                                  &dv_ddofs);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        jacobians[pose_block], rows, num_dofs) = dr_dv * dv_ddofs;
   }
   return true;
 }

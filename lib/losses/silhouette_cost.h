@@ -15,7 +15,10 @@
 // fill them in camera order and, when there are more, the last row holds the root-sum-square of
 // the rest (its Jacobian sum_j r_j J_j / that root). Cost and gradient stay exact; only the
 // Gauss-Newton curvature of the overflow row is a rank-one summary.
-// Parameter blocks: A_k, T_k (3 each) for every node k of the vertex, in the graph's order.
+// Parameter blocks: A_k, T_k (3 each) for every node k of the vertex, in the graph's order;
+// with `with_pose` (the joint refinement) also the DOFs and t, last. The DOF Jacobian uses the
+// FrameState's node skinning derivatives (FrameState::pose_derivatives), so the DOF block must
+// be the state's own storage, as in a FrameEnergy; t is read from its block.
 // The pose and the boundary sets come from the FrameState (the pose is fixed in the deformation
 // stage); the vertex itself is recomputed from the A_k, T_k passed in, so the cost is exact for
 // any parameter values (as GradientChecker needs). Analytic Jacobian.
@@ -30,7 +33,8 @@ namespace deepcap {
 class SilhouetteCost final : public ceres::CostFunction {
  public:
   SilhouetteCost(const FrameState& state, const FrameObservations& observations, int vertex,
-                 double weight, double data_to_model_weight = 1.0, int rows = 0);
+                 double weight, double data_to_model_weight = 1.0, int rows = 0,
+                 bool with_pose = false);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -47,6 +51,7 @@ class SilhouetteCost final : public ceres::CostFunction {
   const double sqrt_data_to_model_weight_;
   const int stride_;  // residuals per camera: 1, or 4 with the data-to-model term
   const bool compact_;
+  const bool with_pose_;
 };
 
 }  // namespace deepcap

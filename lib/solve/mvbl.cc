@@ -101,11 +101,14 @@ MvblFrameResult MvblSolver::SolveFrame(const FrameObservations& observations,
   }
   if (options_.pose_stage) SolvePose(observations, previous == nullptr, &result);
   if (options_.deformation_stage && graph_) SolveDeformation(observations, &result);
+  if (options_.refinement_iterations > 0 && options_.pose_stage && options_.deformation_stage &&
+      graph_)
+    SolveRefinement(observations, &result);
   return result;
 }
 
 void MvblSolver::SolvePose(const FrameObservations& observations, bool first_frame,
-                           MvblFrameResult* result) const {
+                           MvblFrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
   const int num_landmarks = character_.landmarks.Size();
   std::vector<Eigen::VectorXd> starts = {result->dofs};
@@ -179,6 +182,7 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
       if (round + 1 == options_.reweighting_rounds && cost < best_cost) {
         best_cost = cost;
         best = trial;
+        pose_keypoints_ = weighted.keypoints;
       }
     }
   }
@@ -199,6 +203,7 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
         character_, graph_, rig_, deformation_observations_, options_.weights, kDeformationTerms);
   }
   FrameEnergy& energy = *deformation_energy_;
+  energy.ObservationsChanged();
   std::copy(result->dofs.data(), result->dofs.data() + result->dofs.size(),
             energy.state().dofs.data());
   energy.state().translation = result->translation;
@@ -222,6 +227,65 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
   result->node_translation = energy.state().node_translation;
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
   result->deformation_seconds = Seconds(start);
+}
+
+void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFrameResult* result) {
+  const auto start = std::chrono::steady_clock::now();
+  refinement_observations_ = observations;  // in place: the functors hold its address
+  refinement_observations_.keypoints = pose_keypoints_;
+  const int num_dofs = static_cast<int>(result->dofs.size());
+  if (!refinement_energy_) {
+    LossWeights weights = options_.weights;
+    weights.couple_pose = true;
+    weights.keypoint = options_.refinement_keypoint_weight;
+    refinement_energy_ =
+        std::make_unique<FrameEnergy>(character_, graph_, rig_, refinement_observations_, weights,
+                                      kPoseTerms | kDeformationTerms);
+    FrameEnergy& energy = *refinement_energy_;
+    if (!fixed_dofs_.empty()) {
+      energy.problem().SetManifold(energy.dofs_block(),
+                                   new ceres::SubsetManifold(num_dofs, fixed_dofs_));
+    }
+    for (int d = 0; d < num_dofs; ++d)
+      if (!std::binary_search(fixed_dofs_.begin(), fixed_dofs_.end(), d))
+        energy.state().derivative_dofs.push_back(d);
+  }
+  FrameEnergy& energy = *refinement_energy_;
+  energy.ObservationsChanged();
+  std::copy(result->dofs.data(), result->dofs.data() + num_dofs, energy.state().dofs.data());
+  energy.state().translation = result->translation;
+  std::copy(result->node_euler.begin(), result->node_euler.end(),
+            energy.state().node_euler.begin());
+  std::copy(result->node_translation.begin(), result->node_translation.end(),
+            energy.state().node_translation.begin());
+  // The pose stage's prior, now towards its solution.
+  if (refinement_prior_) energy.problem().RemoveResidualBlock(refinement_prior_);
+  refinement_prior_ = nullptr;
+  if (options_.dof_prior_weight > 0) {
+    refinement_prior_ = energy.problem().AddResidualBlock(
+        new ceres::NormalPrior(
+            std::sqrt(options_.dof_prior_weight) * Eigen::MatrixXd::Identity(num_dofs, num_dofs),
+            result->dofs),
+        nullptr, energy.dofs_block());
+  }
+  const unsigned all = kDofsGroup | kTranslationGroup | kNodeEulerGroup | kNodeTranslationGroup;
+  result->refinement_cost_before = energy.Evaluate(all, nullptr);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  solver.max_num_iterations = options_.refinement_iterations;
+  solver.minimizer_progress_to_stdout = std::getenv("DEEPCAP_DEBUG_SOLVE") != nullptr;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &energy.problem(), &summary);
+  result->refinement_iterations = static_cast<int>(summary.iterations.size());
+  result->dofs = Eigen::Map<const Eigen::VectorXd>(energy.dofs_block(), num_dofs);
+  result->translation = energy.state().translation;
+  result->node_euler = energy.state().node_euler;
+  result->node_translation = energy.state().node_translation;
+  result->refinement_cost_after = energy.Evaluate(all, nullptr);
+  for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
+  result->refinement_seconds = Seconds(start);
 }
 
 }  // namespace deepcap

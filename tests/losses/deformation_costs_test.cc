@@ -231,6 +231,113 @@ TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
   }
 }
 
+// The joint refinement's functors: their DOF and t Jacobians (from the state's node skinning
+// derivatives, forward-mode Jets) against central differences of the whole model (FK, DQS of the
+// nodes, deformation, projection), and their A, T Jacobians against the pose-free functors.
+TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(28);
+  FrameState truth(*character_, graph_, *rig_);
+  truth.dofs = *pose_;
+  Randomize(&rng, 0.03, 5.0, &truth);
+  const FrameObservations observations = Observe(&truth, 4.0);
+  FrameState state(*character_, graph_, *rig_);
+  state.dofs = *pose_;
+  Randomize(&rng, 0.03, 5.0, &state);
+  state.pose_derivatives = true;
+  state.Update();
+  state.UpdatePoseDerivatives();
+  const int num_dofs = static_cast<int>(state.dofs.size());
+  // Residuals of `cost` at the state's current point.
+  auto residuals_of = [&](const ceres::CostFunction& cost, const std::vector<const double*>& p) {
+    std::vector<double> r(cost.num_residuals());
+    cost.Evaluate(p.data(), r.data(), nullptr);
+    return Eigen::Map<Eigen::VectorXd>(r.data(), r.size()).eval();
+  };
+  // Central difference of the residuals w.r.t. one state value (a DOF or a component of t).
+  auto central = [&](const ceres::CostFunction& cost, const std::vector<const double*>& p,
+                     double* value) {
+    const double h = 1e-6, saved = *value;
+    *value = saved + h;
+    state.Update();
+    const Eigen::VectorXd plus = residuals_of(cost, p);
+    *value = saved - h;
+    state.Update();
+    const Eigen::VectorXd minus = residuals_of(cost, p);
+    *value = saved;
+    state.Update();
+    return ((plus - minus) / (2 * h)).eval();
+  };
+  // Compares the DOF and t Jacobians of `cost` (blocks `dofs_block`, `dofs_block` + 1).
+  int compared = 0;
+  auto check = [&](const ceres::CostFunction& cost, const std::vector<const double*>& p,
+                   int dofs_block, const std::string& what) {
+    const int rows = cost.num_residuals();
+    std::vector<std::vector<double>> j(p.size());
+    std::vector<double*> jacobians;
+    for (size_t b = 0; b < p.size(); ++b) {
+      j[b].resize(rows * cost.parameter_block_sizes()[b]);
+      jacobians.push_back(j[b].data());
+    }
+    std::vector<double> r(rows);
+    state.UpdatePoseDerivatives();
+    cost.Evaluate(p.data(), r.data(), jacobians.data());
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::Map<RowMajor> dofs_jacobian(j[dofs_block].data(), rows, num_dofs);
+    const Eigen::Map<RowMajor> t_jacobian(j[dofs_block + 1].data(), rows, 3);
+    // DOFs that move the point (a non-zero analytic column), else any.
+    std::vector<int> moving;
+    for (int d = 0; d < num_dofs; ++d)
+      if (dofs_jacobian.col(d).norm() > 0) moving.push_back(d);
+    for (int probe = 0; probe < 4; ++probe) {
+      const int d = moving.empty()
+                        ? std::uniform_int_distribution<int>(0, num_dofs - 1)(rng)
+                        : moving[std::uniform_int_distribution<int>(0, moving.size() - 1)(rng)];
+      const Eigen::VectorXd fd = central(cost, p, &state.dofs[d]);
+      EXPECT_LT((fd - dofs_jacobian.col(d)).norm(), 1e-4 * std::max(1.0, fd.norm()))
+          << what << ", DOF " << d;
+      compared += fd.norm() > 0;
+    }
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::VectorXd fd = central(cost, p, &state.translation[c]);
+      EXPECT_LT((fd - t_jacobian.col(c)).norm(), 1e-4 * std::max(1.0, fd.norm()))
+          << what << ", t" << c;
+    }
+    return j;
+  };
+  const std::vector<int>& boundary = state.boundary(2);
+  ASSERT_GT(boundary.size(), 50u);
+  for (size_t n = 0; n < 5; ++n) {
+    const int vertex = boundary[n * boundary.size() / 5];
+    std::vector<const double*> p = VertexParameters(state, vertex);
+    const int dofs_block = static_cast<int>(p.size());
+    p.push_back(state.dofs.data());
+    p.push_back(state.translation.data());
+    const SilhouetteCost cost(state, observations, vertex, 2.0, 1.0, 4, /*with_pose=*/true);
+    const auto j = check(cost, p, dofs_block, "silhouette vertex " + std::to_string(vertex));
+    // The A, T blocks agree with the pose-free functor's.
+    const SilhouetteCost plain(state, observations, vertex, 2.0, 1.0, 4);
+    std::vector<std::vector<double>> jp(dofs_block, std::vector<double>(12));
+    std::vector<double*> jacobians;
+    for (auto& b : jp) jacobians.push_back(b.data());
+    std::vector<double> r(4);
+    plain.Evaluate(p.data(), r.data(), jacobians.data());
+    for (int b = 0; b < dofs_block; ++b)
+      for (int i = 0; i < 12; ++i) EXPECT_NEAR(jp[b][i], j[b][i], 1e-12);
+  }
+  for (int m = 0; m < character_->landmarks.Size(); m += 7) {
+    const int g = graph_->landmark_node[m];
+    const std::unique_ptr<ceres::CostFunction> cost =
+        MakeKeypointGraphCost(state, observations, m, 1.5, 0.5, /*with_pose=*/true);
+    const std::vector<const double*> p = {&state.node_euler[3 * g], &state.node_translation[3 * g],
+                                          state.dofs.data(), state.translation.data()};
+    check(*cost, p, 2, "keypoint graph " + std::to_string(m));
+    const std::unique_ptr<ceres::CostFunction> plain =
+        MakeKeypointGraphCost(state, observations, m, 1.5, 0.5);
+    EXPECT_LT((residuals_of(*cost, p) - residuals_of(*plain, p)).norm(), 1e-9);
+  }
+  EXPECT_GE(compared, 25);  // the probed DOFs move the probed points
+}
+
 TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
   std::mt19937 rng(25);
   FrameState truth(*character_, graph_, *rig_);

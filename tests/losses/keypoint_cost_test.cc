@@ -265,6 +265,25 @@ TEST_F(KeypointCostTest, LandmarkWeightsScaleTheCost) {
   }
 }
 
+TEST_F(KeypointCostTest, NewDetectionsActAsANewCost) {
+  std::mt19937 rng(18);
+  const Eigen::VectorXd first = RandomPose(*character_, 0.3, &rng);
+  const Eigen::VectorXd second = RandomPose(*character_, 0.3, &rng);
+  const FrameObservations a = Detect(*rig_, PosedLandmarks(*character_, first), 3.0, 0.1, &rng);
+  const FrameObservations b = Detect(*rig_, PosedLandmarks(*character_, second), 3.0, 0.1, &rng);
+  const auto reused = MakeCost(a, KeypointTranslation::kTranslationBlock);
+  reused->SetDetections(b.keypoints);
+  const auto fresh = MakeCost(b, KeypointTranslation::kTranslationBlock);
+  Eigen::VectorXd r_reused, r_fresh;
+  ASSERT_TRUE(Evaluate(*reused, second, Eigen::Vector3d::Zero(), &r_reused));
+  ASSERT_TRUE(Evaluate(*fresh, second, Eigen::Vector3d::Zero(), &r_fresh));
+  EXPECT_GT(r_fresh.norm(), 0.0);
+  EXPECT_EQ((r_reused - r_fresh).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_THROW(reused->SetDetections({}), Error);
+  EXPECT_THROW(MakeCost(a, KeypointTranslation::kGlobalAlignment)->SetDetections(b.keypoints),
+               Error);
+}
+
 TEST_F(KeypointCostTest, WeightScalesResidualsBySquareRoot) {
   std::mt19937 rng(19);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);

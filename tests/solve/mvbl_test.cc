@@ -93,5 +93,47 @@ TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
   }
 }
 
+// The joint refinement lowers the joint energy it starts from on every frame (the trust region
+// only takes steps that do), moves the pose, and keeps the landmarks near the truth.
+TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const std::string seq =
+      testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl_refine"), 6, 3.0);
+  const Sequence sequence = Sequence::Open(seq);
+  const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
+  const EmbeddedGraph graph =
+      BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(testing::DdcPath("ddc_graph.obj")),
+                                      character.vertex_rigidity, LandmarkRestPositions(character));
+  const FramePoints truth = ReadFramePoints(seq + "/gt/landmarks3d.json");
+  MvblOptions options;
+  MvblSolver plain(character, &graph, sequence.rig(), options);
+  options.refinement_iterations = 3;
+  MvblSolver refined(character, &graph, sequence.rig(), options);
+  std::unique_ptr<MvblFrameResult> previous;
+  for (int frame : {40, 41}) {
+    FrameObservations observations;
+    for (int c = 0; c < sequence.rig().Size(); ++c) {
+      observations.keypoints.push_back(
+          sequence.ReadLandmarkDetections(c, frame, character.landmarks));
+      observations.distance_fields.emplace_back(sequence.ReadMask(c, frame));
+    }
+    const MvblFrameResult stages = plain.SolveFrame(observations, previous.get());
+    const MvblFrameResult result = refined.SolveFrame(observations, previous.get());
+    EXPECT_EQ(stages.refinement_iterations, 0);
+    EXPECT_GT(result.refinement_iterations, 1) << "frame " << frame;
+    EXPECT_LT(result.refinement_cost_after, result.refinement_cost_before) << "frame " << frame;
+    EXPECT_GT((result.dofs - stages.dofs).norm(), 0.0);
+    EXPECT_EQ(result.cost_after.size(), 5u);  // all five terms reported
+    const std::vector<Eigen::Vector3d> landmarks = refined.Landmarks(result);
+    double error = 0;
+    for (int m = 0; m < character.landmarks.Size(); ++m) {
+      for (const auto& [name, p] : truth.at(frame))
+        if (name == character.landmarks.landmarks[m].name) error += (landmarks[m] - p).norm();
+    }
+    EXPECT_LT(error / character.landmarks.Size(), 15.0) << "frame " << frame;
+    previous = std::make_unique<MvblFrameResult>(result);
+  }
+}
+
 }  // namespace
 }  // namespace deepcap
