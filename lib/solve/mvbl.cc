@@ -20,6 +20,31 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Sparse normal Cholesky (SuiteSparse), single-threaded: the MVBL's solver for the stages with
+// the graph's nodes.
+ceres::Solver::Summary SolveSparse(int iterations, ceres::Problem* problem) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  solver.max_num_iterations = iterations;
+  solver.minimizer_progress_to_stdout = std::getenv("DEEPCAP_DEBUG_SOLVE") != nullptr;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, problem, &summary);
+  if (std::getenv("DEEPCAP_DEBUG_SOLVE"))
+    std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
+  return summary;
+}
+
+// Writes a solution's DOFs, t, A and T into a frame state's parameter storage.
+void LoadParameters(const MvblFrameResult& result, FrameState* state) {
+  std::copy(result.dofs.data(), result.dofs.data() + result.dofs.size(), state->dofs.data());
+  state->translation = result.translation;
+  std::copy(result.node_euler.begin(), result.node_euler.end(), state->node_euler.begin());
+  std::copy(result.node_translation.begin(), result.node_translation.end(),
+            state->node_translation.begin());
+}
+
 }  // namespace
 
 MvblSolver::MvblSolver(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
@@ -204,25 +229,11 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
   }
   FrameEnergy& energy = *deformation_energy_;
   energy.ObservationsChanged();
-  std::copy(result->dofs.data(), result->dofs.data() + result->dofs.size(),
-            energy.state().dofs.data());
-  energy.state().translation = result->translation;
-  std::copy(result->node_euler.begin(), result->node_euler.end(),
-            energy.state().node_euler.begin());
-  std::copy(result->node_translation.begin(), result->node_translation.end(),
-            energy.state().node_translation.begin());
+  LoadParameters(*result, &energy.state());
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_before[term] = cost;
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  solver.max_num_iterations = options_.deformation_iterations;
-  solver.minimizer_progress_to_stdout = std::getenv("DEEPCAP_DEBUG_SOLVE") != nullptr;
-  solver.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &energy.problem(), &summary);
+  const ceres::Solver::Summary summary =
+      SolveSparse(options_.deformation_iterations, &energy.problem());
   result->deformation_iterations = static_cast<int>(summary.iterations.size());
-  if (std::getenv("DEEPCAP_DEBUG_SOLVE"))
-    std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
   result->node_euler = energy.state().node_euler;
   result->node_translation = energy.state().node_translation;
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
@@ -252,12 +263,7 @@ void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFram
   }
   FrameEnergy& energy = *refinement_energy_;
   energy.ObservationsChanged();
-  std::copy(result->dofs.data(), result->dofs.data() + num_dofs, energy.state().dofs.data());
-  energy.state().translation = result->translation;
-  std::copy(result->node_euler.begin(), result->node_euler.end(),
-            energy.state().node_euler.begin());
-  std::copy(result->node_translation.begin(), result->node_translation.end(),
-            energy.state().node_translation.begin());
+  LoadParameters(*result, &energy.state());
   // The pose stage's prior, now towards its solution.
   if (refinement_prior_) energy.problem().RemoveResidualBlock(refinement_prior_);
   refinement_prior_ = nullptr;
@@ -270,14 +276,8 @@ void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFram
   }
   const unsigned all = kDofsGroup | kTranslationGroup | kNodeEulerGroup | kNodeTranslationGroup;
   result->refinement_cost_before = energy.Evaluate(all, nullptr);
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  solver.max_num_iterations = options_.refinement_iterations;
-  solver.minimizer_progress_to_stdout = std::getenv("DEEPCAP_DEBUG_SOLVE") != nullptr;
-  solver.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &energy.problem(), &summary);
+  const ceres::Solver::Summary summary =
+      SolveSparse(options_.refinement_iterations, &energy.problem());
   result->refinement_iterations = static_cast<int>(summary.iterations.size());
   result->dofs = Eigen::Map<const Eigen::VectorXd>(energy.dofs_block(), num_dofs);
   result->translation = energy.state().translation;
