@@ -60,6 +60,7 @@ MvblSolver::MvblSolver(const Character& character, const EmbeddedGraph* graph, c
       prismatic |= skeleton.joints[dj.joint].type == JointType::kPrismatic && dj.weight != 0.0;
     if (prismatic) fixed_dofs_.push_back(d);
   }
+  prismatic_dofs_ = fixed_dofs_;
   // DOFs that move no landmark (fingers, face bones, ...) are unobserved by the keypoint term:
   // keep them at their starting values rather than let them drift.
   std::vector<bool> moves_landmark(skeleton.NumDofs(), false);
@@ -253,12 +254,14 @@ void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFram
         std::make_unique<FrameEnergy>(character_, graph_, rig_, refinement_observations_, weights,
                                       kPoseTerms | kDeformationTerms);
     FrameEnergy& energy = *refinement_energy_;
-    if (!fixed_dofs_.empty()) {
-      energy.problem().SetManifold(energy.dofs_block(),
-                                   new ceres::SubsetManifold(num_dofs, fixed_dofs_));
+    // The DOFs no landmark moves (wrists, fingers, face) are free here: the silhouettes see them,
+    // and the prior towards the pose stage's values keeps them from drifting.
+    const std::vector<int>& held = prismatic_dofs_;
+    if (!held.empty()) {
+      energy.problem().SetManifold(energy.dofs_block(), new ceres::SubsetManifold(num_dofs, held));
     }
     for (int d = 0; d < num_dofs; ++d)
-      if (!std::binary_search(fixed_dofs_.begin(), fixed_dofs_.end(), d))
+      if (!std::binary_search(held.begin(), held.end(), d))
         energy.state().derivative_dofs.push_back(d);
   }
   FrameEnergy& energy = *refinement_energy_;

@@ -8,7 +8,8 @@
 //    previous frame's deformation.
 // DOFs that drive prismatic joints (the root translation, which t replaces, and the
 // person-specific bone scales) stay at the character's rest values; DOFs that move no landmark
-// (fingers, face) keep their starting values, since no detection constrains them.
+// (fingers, face) keep their starting values in the pose stage, since no detection constrains
+// them; the optional joint refinement frees them.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,7 +48,9 @@ struct MvblOptions {
   int deformation_iterations = 6;
   // Optional joint refinement after both stages: DOFs, t, A and T together over all five terms
   // (the silhouette and keypoint-graph terms with their pose derivatives), from the stages'
-  // solution, with the pose stage's detection weights. 0 iterations: off.
+  // solution, with the pose stage's detection weights and its DOF prior. All but the prismatic
+  // DOFs are free, the ones no landmark moves included (the silhouettes see the hands' pose).
+  // 0 iterations: off.
   int refinement_iterations = 0;
   // L_kp's weight in the refinement: its ~300 keypoint rows face ~11 000 silhouette rows there.
   // With 1, 4 iterations on 10 DDC test frames dragged the joints off (GLE 3.3 -> 5.7 mm); with
@@ -107,8 +110,9 @@ class MvblSolver {
   ceres::ResidualBlockId refinement_prior_ = nullptr;
   std::vector<std::vector<Eigen::Vector3d>> pose_keypoints_;
   std::vector<RigidTransformd> rest_joint_from_world_;
-  std::vector<int> fixed_dofs_;  // drive prismatic joints
-  int root_rotation_dof_ = -1;   // rotates the root about the vertical axis, for restarts
+  std::vector<int> fixed_dofs_;      // drive prismatic joints or move no landmark
+  std::vector<int> prismatic_dofs_;  // drive prismatic joints
+  int root_rotation_dof_ = -1;       // rotates the root about the vertical axis, for restarts
 };
 
 }  // namespace deepcap
