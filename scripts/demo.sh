@@ -39,9 +39,10 @@ if [ -f "$ddc/ddc.character" ]; then
   echo "== deepcap pose (DDC, poseAngles.motion) =="
   "$bin" pose --character="$ddc/ddc.character" --motion="$ddc/skeletoolToGTPose/poseAngles.motion" \
     --frames=0:1000:100 --landmarks_out="$out/ddc_landmarks.json" --markers_out="$out/ddc_markers.json"
-  echo "== DDC: synth (ddc_studio, 20 test frames) -> mvbl (the original's 852-node graph) -> eval =="
+  echo "== DDC: synth (ddc_studio, every 10th test frame: 800:1000:10) -> mvbl (the original's 852-node graph) -> eval =="
   rm -rf "$out/ddc_test"
-  "$bin" synth --recipe=datasets/ddc_studio.json --split=test --frames=0:200:10 --out="$out/ddc_test"
+  "$bin" synth --recipe=datasets/ddc_studio.json --split=test --frames=800:1000:10 \
+    --out="$out/ddc_test"
   "$bin" build-graph --character="$ddc/ddc.character" --graph_mesh="$ddc/ddc_graph.obj" \
     --out="$out/ddc.graph" > /dev/null
   "$bin" mvbl --dataset="$out/ddc_test" --graph="$out/ddc.graph" --out="$out/ddc_mvbl"
