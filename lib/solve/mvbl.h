@@ -6,6 +6,7 @@
 //    detection's confidence with a Huber weight on its reprojection error.
 //  - Deformation stage: A and T minimise L_sil + L_kpg + L_arap with the pose fixed, from the
 //    previous frame's deformation.
+//  - Optional joint refinement: DOFs, t, A and T together over all five terms.
 // DOFs that drive prismatic joints (the root translation, which t replaces, and the
 // person-specific bone scales) stay at the character's rest values; DOFs that move no landmark
 // (fingers, face) keep their starting values in the pose stage, since no detection constrains
@@ -54,7 +55,8 @@ struct MvblOptions {
   int refinement_iterations = 0;
   // L_kp's weight in the refinement: its ~300 keypoint rows face ~11 000 silhouette rows there.
   // With 1, 4 iterations on 10 DDC test frames dragged the joints off (GLE 3.3 -> 5.7 mm); with
-  // 10 they improve (GLE 3.2 -> 2.9 mm, AMVIoU 94.9 -> 95.4 %, median vertex error 9.2 -> 7.1 mm).
+  // 10 they improve the fit (GLE 3.3 -> 3.0 mm, AMVIoU 94.9 -> 96.2 %, median vertex error to
+  // the truth 9.2 -> 5.2 mm).
   double refinement_keypoint_weight = 10.0;
   int root_restarts = 4;  // first frame: root rotations about the vertical axis tried
   // Weak pull of the DOFs towards the start of the frame (the previous solution), px^2 per
