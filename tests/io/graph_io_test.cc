@@ -10,6 +10,7 @@
 #include "io/character_io.h"
 #include "io/mesh_io.h"
 #include "test_data.h"
+#include "text_edit.h"
 
 namespace deepcap {
 namespace {
@@ -92,11 +93,7 @@ TEST(GraphIo, DdcRoundTripWithLandmarks) {
 std::string Edited(const std::string& from, const std::string& to) {
   const std::string path = testing::TempDir("graph_io_edit") + "/g.json";
   WriteEmbeddedGraph(path, StripGraph());
-  std::string text = ReadFileToString(path);
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
+  return testing::Replace(ReadFileToString(path), from, to);
 }
 
 std::string ParseError(const std::string& contents, int expected_vertices = -1) {

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/text_file.h"
 #include "test_data.h"
+#include "text_edit.h"
 
 namespace deepcap {
 namespace {
@@ -34,12 +35,7 @@ constexpr const char* kCalibration =
     "  extrinsic   1 0 0 0 0 1 0 0 0 0 1 3000 0 0 0 1\n"                    // 14
     "  radial      0\n";                                                    // 15
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::Replace;
 
 std::string ParseError(const std::string& contents) {
   try {

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/text_file.h"
 #include "test_data.h"
+#include "text_edit.h"
 
 namespace deepcap {
 namespace {
@@ -45,12 +46,7 @@ constexpr const char* kSmallSkeleton =
     "    Root_ry 3\n"                                // 24
     "textureEntries: 0\n";                           // 25
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::Replace;
 
 std::string ErrorOf(const std::function<void()>& read) {
   try {

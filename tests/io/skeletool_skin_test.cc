@@ -10,6 +10,7 @@
 #include "core/text_file.h"
 #include "io/skeletool_skeleton.h"
 #include "test_data.h"
+#include "text_edit.h"
 
 namespace deepcap {
 namespace {
@@ -40,12 +41,7 @@ constexpr const char* kSkin =
 
 Skeleton SmallSkeleton() { return ParseSkeletoolSkeleton("small.skeleton", kSkeleton); }
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::Replace;
 
 std::string ParseError(const std::string& contents, int expected_vertices = -1) {
   try {

@@ -76,6 +76,14 @@ class DeformationCostsTest : public ::testing::Test {
     return parameters;
   }
 
+  // A state at the test pose with a deformation drawn by Randomize (none without `rng`).
+  std::unique_ptr<FrameState> PosedState(std::mt19937* rng, double angle, double mm) const {
+    auto state = std::make_unique<FrameState>(*character_, graph_, *rig_);
+    state->dofs = *pose_;
+    if (rng) Randomize(rng, angle, mm, state.get());
+    return state;
+  }
+
   static void Randomize(std::mt19937* rng, double angle, double mm, FrameState* state) {
     std::normal_distribution<double> n;
     for (double& a : state->node_euler) a = angle * n(*rng);
@@ -99,10 +107,8 @@ std::vector<const ceres::Manifold*> NoManifolds(const ceres::CostFunction& cost)
 
 TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
   std::mt19937 rng(21);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  Randomize(&rng, 0.05, 8.0, &truth);
-  const FrameObservations observations = Observe(&truth, 6.0);
+  const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.05, 8.0);
+  const FrameObservations observations = Observe(truth.get(), 6.0);
   FrameState state(*character_, graph_, *rig_);
   state.dofs = *pose_;
   // GradientChecker differentiates with Ridders' method from 1% of the parameter: far enough to
@@ -134,10 +140,8 @@ TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
 
 TEST_F(DeformationCostsTest, CompactSilhouetteRowsKeepCostAndGradient) {
   std::mt19937 rng(26);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  Randomize(&rng, 0.05, 8.0, &truth);
-  const FrameObservations observations = Observe(&truth, 6.0);
+  const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.05, 8.0);
+  const FrameObservations observations = Observe(truth.get(), 6.0);
   FrameState state(*character_, graph_, *rig_);
   state.dofs = *pose_;
   Randomize(&rng, 0.05, 8.0, &state);
@@ -197,10 +201,8 @@ TEST_F(DeformationCostsTest, CompactSilhouetteRowsKeepCostAndGradient) {
 
 TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
   std::mt19937 rng(27);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  Randomize(&rng, 0.03, 5.0, &truth);
-  const FrameObservations observations = Observe(&truth, 5.0);
+  const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.03, 5.0);
+  const FrameObservations observations = Observe(truth.get(), 5.0);
   std::vector<double> euler(3 * graph_->NumNodes()), translation(3 * graph_->NumNodes());
   std::normal_distribution<double> n;
   for (double& a : euler) a = 0.05 * n(rng);
@@ -236,10 +238,8 @@ TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
 // nodes, deformation, projection), and their A, T Jacobians against the pose-free functors.
 TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
   std::mt19937 rng(28);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  Randomize(&rng, 0.03, 5.0, &truth);
-  const FrameObservations observations = Observe(&truth, 4.0);
+  const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.03, 5.0);
+  const FrameObservations observations = Observe(truth.get(), 4.0);
   FrameState state(*character_, graph_, *rig_);
   state.dofs = *pose_;
   Randomize(&rng, 0.03, 5.0, &state);
@@ -340,12 +340,11 @@ TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
 
 TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
   std::mt19937 rng(25);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  FrameObservations observations = Observe(&truth, 8.0);
+  const std::unique_ptr<FrameState> truth = PosedState(nullptr, 0.0, 0.0);
+  FrameObservations observations = Observe(truth.get(), 8.0);
   Rasterizer rasterizer;
   for (int c = 0; c < rig_->Size(); ++c) {
-    std::vector<Eigen::Vector2d> projected = truth.projected(c);
+    std::vector<Eigen::Vector2d> projected = truth->projected(c);
     for (Eigen::Vector2d& p : projected) p.x() += 8.0;
     cv::Mat coverage;
     rasterizer.RenderCoverage(rig_->cameras[c], character_->mesh.faces, projected, &coverage);
@@ -395,9 +394,8 @@ TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
 
 TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) {
   std::mt19937 rng(22);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  const FrameObservations observations = Observe(&truth, 4.0);
+  const std::unique_ptr<FrameState> truth = PosedState(nullptr, 0.0, 0.0);
+  const FrameObservations observations = Observe(truth.get(), 4.0);
   FrameState state(*character_, graph_, *rig_);
   state.dofs = *pose_;
   state.Update();
@@ -441,14 +439,12 @@ TEST_F(DeformationCostsTest, ArapIsZeroForARigidMotionOfAllNodes) {
 
 TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGradient) {
   std::mt19937 rng(23);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  Randomize(&rng, 0.03, 5.0, &truth);
+  const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.03, 5.0);
   auto mean_pull = [&](const FrameObservations& observations) {
     FrameState state(*character_, graph_, *rig_);
-    state.dofs = truth.dofs;
-    state.node_euler = truth.node_euler;
-    state.node_translation = truth.node_translation;
+    state.dofs = truth->dofs;
+    state.node_euler = truth->node_euler;
+    state.node_translation = truth->node_translation;
     state.Update();
     double total = 0;
     int count = 0;
@@ -460,15 +456,15 @@ TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGrad
     }
     return total / count;
   };
-  EXPECT_LT(mean_pull(Observe(&truth)), 1.0);        // px: the contour is within a pixel
-  EXPECT_GT(mean_pull(Observe(&truth, 10.0)), 5.0);  // a shifted mask pulls
+  EXPECT_LT(mean_pull(Observe(truth.get())), 1.0);        // px: the contour is within a pixel
+  EXPECT_GT(mean_pull(Observe(truth.get(), 10.0)), 5.0);  // a shifted mask pulls
 
   // Cost decreases along the negative gradient (w.r.t. A and T) from a perturbed state.
-  const FrameObservations observations = Observe(&truth);
+  const FrameObservations observations = Observe(truth.get());
   FrameEnergy energy(*character_, graph_, *rig_, observations, LossWeights(), kSilhouetteTerm);
-  energy.state().dofs = truth.dofs;
-  energy.state().node_euler = truth.node_euler;
-  energy.state().node_translation = truth.node_translation;
+  energy.state().dofs = truth->dofs;
+  energy.state().node_euler = truth->node_euler;
+  energy.state().node_translation = truth->node_translation;
   for (double& t : energy.state().node_translation) t += 6.0;
   Eigen::VectorXd gradient;
   const unsigned groups = kNodeEulerGroup | kNodeTranslationGroup;
@@ -484,15 +480,13 @@ TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGrad
 
 TEST_F(DeformationCostsTest, FrameEnergyGradientMatchesFiniteDifferencesAndBatchesInParallel) {
   std::mt19937 rng(24);
-  FrameState truth(*character_, graph_, *rig_);
-  truth.dofs = *pose_;
-  Randomize(&rng, 0.03, 5.0, &truth);
-  const FrameObservations observations = Observe(&truth, 3.0);
+  const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.03, 5.0);
+  const FrameObservations observations = Observe(truth.get(), 3.0);
   const unsigned terms = kKeypointGraphTerm | kArapTerm;  // smooth terms: exact finite differences
   auto make = [&](std::vector<double> euler) {
     auto energy = std::make_unique<FrameEnergy>(*character_, graph_, *rig_, observations,
                                                 LossWeights(), terms);
-    energy->state().dofs = truth.dofs;
+    energy->state().dofs = truth->dofs;
     // Write into the state's storage: the problem's parameter blocks point at it.
     std::copy(euler.begin(), euler.end(), energy->state().node_euler.begin());
     return energy;

@@ -70,6 +70,12 @@ class KeypointCostTest : public ::testing::Test {
     if (!character_) GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   }
 
+  // Detect (keypoint_scene.h) of the character's landmarks at `dofs` in the ring.
+  FrameObservations DetectPose(const Eigen::VectorXd& dofs, double noise_px, double low_fraction,
+                               std::mt19937* rng) const {
+    return Detect(*rig_, PosedLandmarks(*character_, dofs), noise_px, low_fraction, rng);
+  }
+
   std::unique_ptr<KeypointCost> MakeCost(const FrameObservations& observations,
                                          KeypointTranslation mode,
                                          const RigidTransformd& world_from_model = {}) const {
@@ -124,8 +130,7 @@ TEST_F(KeypointCostTest, AnalyticJacobiansPassTheGradientCheckerInBothModes) {
   double worst[2] = {0.0, 0.0};
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-    const FrameObservations observations =
-        Detect(*rig_, PosedLandmarks(*character_, truth), 2.0, 0.2, &rng);
+    const FrameObservations observations = DetectPose(truth, 2.0, 0.2, &rng);
     Eigen::VectorXd dofs = truth;
     for (int d = 0; d < dofs.size(); ++d) dofs[d] += 0.1 * uniform(rng);
     const Eigen::Vector3d t(50 * uniform(rng), 50 * uniform(rng), 50 * uniform(rng));
@@ -157,8 +162,7 @@ TEST_F(KeypointCostTest, AnalyticJacobiansPassTheGradientCheckerInBothModes) {
 TEST_F(KeypointCostTest, ZeroAtTheTruthWithNoiseFreeDetections) {
   std::mt19937 rng(3);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 0.0, 0.2, &rng);
+  const FrameObservations observations = DetectPose(truth, 0.0, 0.2, &rng);
   for (KeypointTranslation mode :
        {KeypointTranslation::kTranslationBlock, KeypointTranslation::kGlobalAlignment}) {
     const auto cost = MakeCost(observations, mode);
@@ -176,8 +180,7 @@ TEST_F(KeypointCostTest, ZeroAtTheTruthWithNoiseFreeDetections) {
 TEST_F(KeypointCostTest, GlobalAlignmentCancelsTheRootTranslation) {
   std::mt19937 rng(5);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 1.0, 0.1, &rng);
+  const FrameObservations observations = DetectPose(truth, 1.0, 0.1, &rng);
   const auto cost = MakeCost(observations, KeypointTranslation::kGlobalAlignment);
   Eigen::VectorXd moved = truth;
   const int tx = character_->skeleton.FindDof("translate_x");
@@ -200,8 +203,7 @@ TEST_F(KeypointCostTest, GlobalAlignmentCancelsTheRootTranslation) {
 TEST_F(KeypointCostTest, LowConfidenceAndBrokenDetectionsGiveZeroResidualsAndRows) {
   std::mt19937 rng(11);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 3.0, 0.3, &rng);
+  FrameObservations observations = DetectPose(truth, 3.0, 0.3, &rng);
   observations.keypoints[2][5] = Eigen::Vector3d(-500, 4000, 0.399);  // wild but unconfident
   const double nan = std::numeric_limits<double>::quiet_NaN();
   observations.keypoints[3][6] = Eigen::Vector3d(nan, nan, 0.9);  // broken: counts as missing
@@ -239,8 +241,7 @@ TEST_F(KeypointCostTest, LowConfidenceAndBrokenDetectionsGiveZeroResidualsAndRow
 TEST_F(KeypointCostTest, LandmarkWeightsScaleTheCost) {
   std::mt19937 rng(17);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 3.0, 0.1, &rng);
+  const FrameObservations observations = DetectPose(truth, 3.0, 0.1, &rng);
   for (KeypointTranslation mode :
        {KeypointTranslation::kTranslationBlock, KeypointTranslation::kGlobalAlignment}) {
     const auto cost = MakeCost(observations, mode);
@@ -269,8 +270,8 @@ TEST_F(KeypointCostTest, NewDetectionsActAsANewCost) {
   std::mt19937 rng(18);
   const Eigen::VectorXd first = RandomPose(*character_, 0.3, &rng);
   const Eigen::VectorXd second = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations a = Detect(*rig_, PosedLandmarks(*character_, first), 3.0, 0.1, &rng);
-  const FrameObservations b = Detect(*rig_, PosedLandmarks(*character_, second), 3.0, 0.1, &rng);
+  const FrameObservations a = DetectPose(first, 3.0, 0.1, &rng);
+  const FrameObservations b = DetectPose(second, 3.0, 0.1, &rng);
   const auto reused = MakeCost(a, KeypointTranslation::kTranslationBlock);
   reused->SetDetections(b.keypoints);
   const auto fresh = MakeCost(b, KeypointTranslation::kTranslationBlock);
@@ -287,8 +288,7 @@ TEST_F(KeypointCostTest, NewDetectionsActAsANewCost) {
 TEST_F(KeypointCostTest, WeightScalesResidualsBySquareRoot) {
   std::mt19937 rng(19);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 3.0, 0.1, &rng);
+  const FrameObservations observations = DetectPose(truth, 3.0, 0.1, &rng);
   KeypointCostOptions options;
   const KeypointCost unit(character_->skeleton, character_->landmarks, *rig_, observations,
                           options);
@@ -304,8 +304,7 @@ TEST_F(KeypointCostTest, WeightScalesResidualsBySquareRoot) {
 TEST_F(KeypointCostTest, MvblSolveRecoversThePose) {
   std::mt19937 rng(23);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.2, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 0.0, 0.0, &rng);
+  const FrameObservations observations = DetectPose(truth, 0.0, 0.0, &rng);
   const auto cost = MakeCost(observations, KeypointTranslation::kTranslationBlock);
   Eigen::VectorXd dofs = truth;
   for (int d = 0; d < dofs.size(); ++d)
@@ -335,8 +334,7 @@ TEST_F(KeypointCostTest, EvaluateDoesNotAllocateOnceWarm) {
 #else
   std::mt19937 rng(37);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 2.0, 0.2, &rng);
+  const FrameObservations observations = DetectPose(truth, 2.0, 0.2, &rng);
   for (KeypointTranslation mode :
        {KeypointTranslation::kTranslationBlock, KeypointTranslation::kGlobalAlignment}) {
     const auto cost = MakeCost(observations, mode);
@@ -369,8 +367,7 @@ TEST_F(KeypointCostTest, EvaluateDoesNotAllocateOnceWarm) {
 TEST_F(KeypointCostTest, ConcurrentEvaluationsAgree) {
   std::mt19937 rng(41);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 2.0, 0.2, &rng);
+  const FrameObservations observations = DetectPose(truth, 2.0, 0.2, &rng);
   const auto cost = MakeCost(observations, KeypointTranslation::kGlobalAlignment);
   std::vector<Eigen::VectorXd> poses;
   for (int k = 0; k < 4; ++k) poses.push_back(RandomPose(*character_, 0.3, &rng));
@@ -402,8 +399,7 @@ TEST_F(KeypointCostTest, ConcurrentEvaluationsAgree) {
 TEST_F(KeypointCostTest, LandmarkBehindACameraFailsTheEvaluation) {
   std::mt19937 rng(29);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
-  const FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, truth), 0.0, 0.0, &rng);
+  const FrameObservations observations = DetectPose(truth, 0.0, 0.0, &rng);
   const auto cost = MakeCost(observations, KeypointTranslation::kTranslationBlock);
   const Eigen::Vector3d far = rig_->cameras[0].CenterInWorld() * 3.0;
   Eigen::VectorXd residuals;
@@ -412,8 +408,7 @@ TEST_F(KeypointCostTest, LandmarkBehindACameraFailsTheEvaluation) {
 
 TEST_F(KeypointCostTest, RejectsObservationsOfTheWrongShape) {
   std::mt19937 rng(31);
-  FrameObservations observations =
-      Detect(*rig_, PosedLandmarks(*character_, character_->rest_dofs), 0.0, 0.0, &rng);
+  FrameObservations observations = DetectPose(character_->rest_dofs, 0.0, 0.0, &rng);
   observations.keypoints[4].pop_back();
   try {
     MakeCost(observations, KeypointTranslation::kTranslationBlock);

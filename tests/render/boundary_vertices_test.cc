@@ -19,6 +19,21 @@ using testing::DdcPath;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
+// The mesh rendered (coverage and depth) and its vertices projected, with their depths.
+struct Rendered {
+  RasterBuffers buffers;
+  std::vector<Eigen::Vector2d> projected;
+  std::vector<double> depth;
+};
+
+Rendered Render(const Camera& camera, const Mesh& mesh) {
+  Rendered r;
+  Rasterizer rasterizer;
+  rasterizer.Render(camera, mesh, mesh.vertices, RasterOutputs(), nullptr, &r.buffers);
+  ProjectPoints(camera, mesh.vertices, kDefaultNearMm, &r.projected, &r.depth);
+  return r;
+}
+
 TEST(BoundaryVerticesTest, WindowRuleOnHandMadeCoverage) {
   cv::Mat coverage = cv::Mat::zeros(20, 20, CV_8U);
   coverage(cv::Rect(5, 5, 10, 10)).setTo(255);  // pixels 5..14
@@ -116,12 +131,10 @@ TEST(BoundaryVerticesTest, DepthAwareVariantDropsHiddenVertices) {
                    at(19.5, 80.5, 2000), at(20.2, 20.2, 3000), at(40, 20.2, 3000),
                    at(40, 40, 3000),     at(20.2, 40, 3000)};
   mesh.faces = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
-  Rasterizer rasterizer;
-  RasterBuffers buffers;
-  rasterizer.Render(camera, mesh, mesh.vertices, RasterOutputs(), nullptr, &buffers);
-  std::vector<Eigen::Vector2d> projected;
-  std::vector<double> depth;
-  ProjectPoints(camera, mesh.vertices, kDefaultNearMm, &projected, &depth);
+  const Rendered rendered = Render(camera, mesh);
+  const RasterBuffers& buffers = rendered.buffers;
+  const std::vector<Eigen::Vector2d>& projected = rendered.projected;
+  const std::vector<double>& depth = rendered.depth;
   std::vector<int> boundary;
   FindBoundaryVertices(projected, buffers.coverage, &boundary);
   EXPECT_THAT(boundary, ElementsAre(0, 1, 2, 3, 4, 5, 7));
@@ -130,9 +143,10 @@ TEST(BoundaryVerticesTest, DepthAwareVariantDropsHiddenVertices) {
   EXPECT_THAT(boundary, ElementsAre(0, 1, 2, 3));
   // Nothing in front: the small square alone keeps its corners.
   mesh.faces = {{4, 5, 6}, {4, 6, 7}};
-  rasterizer.Render(camera, mesh, mesh.vertices, RasterOutputs(), nullptr, &buffers);
+  const Rendered back = Render(camera, mesh);
   boundary.clear();
-  FindVisibleBoundaryVertices(projected, depth, buffers.coverage, buffers.depth, 10.0, &boundary);
+  FindVisibleBoundaryVertices(projected, depth, back.buffers.coverage, back.buffers.depth, 10.0,
+                              &boundary);
   EXPECT_THAT(boundary, ElementsAre(4, 5, 6, 7));
 }
 
@@ -140,12 +154,10 @@ TEST(BoundaryVerticesTest, DepthAwareVariantOnDdcIsASubset) {
   DEEPCAP_REQUIRE_FILE(DdcPath("ddc.obj"));
   const Mesh mesh = ReadObj(DdcPath("ddc.obj"));
   const Camera camera = testing::DdcCamera(mesh.Bounds().center(), M_PI / 2);  // from the side
-  Rasterizer rasterizer;
-  RasterBuffers buffers;
-  rasterizer.Render(camera, mesh, mesh.vertices, RasterOutputs(), nullptr, &buffers);
-  std::vector<Eigen::Vector2d> projected;
-  std::vector<double> depth;
-  ProjectPoints(camera, mesh.vertices, kDefaultNearMm, &projected, &depth);
+  const Rendered rendered = Render(camera, mesh);
+  const RasterBuffers& buffers = rendered.buffers;
+  const std::vector<Eigen::Vector2d>& projected = rendered.projected;
+  const std::vector<double>& depth = rendered.depth;
   std::vector<int> all, visible;
   FindBoundaryVertices(projected, buffers.coverage, &all);
   FindVisibleBoundaryVertices(projected, depth, buffers.coverage, buffers.depth, 20.0, &visible);

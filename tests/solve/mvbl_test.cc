@@ -24,40 +24,62 @@ const bool kOneOpenMpThread = [] {
   return true;
 }();
 
-TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
-  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
-  const std::string seq =
-      testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl"), 8, 3.0, 0.02, 0.01);
-  const Sequence sequence = Sequence::Open(seq);
-  const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
-  const EmbeddedGraph graph =
+// The small synthetic DDC sequence (tests/small_ddc_recipe.h) with what the tests need of it.
+struct SmallDdcScene {
+  Sequence sequence;
+  Character character;
+  EmbeddedGraph graph;
+  FramePoints truth;  // ground-truth landmarks
+};
+
+SmallDdcScene LoadScene(const std::string& seq) {
+  Character character = LoadCharacter(testing::DdcPath("ddc.character"));
+  EmbeddedGraph graph =
       BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(testing::DdcPath("ddc_graph.obj")),
                                       character.vertex_rigidity, LandmarkRestPositions(character));
-  const FramePoints truth = ReadFramePoints(seq + "/gt/landmarks3d.json");
+  return {Sequence::Open(seq), std::move(character), std::move(graph),
+          ReadFramePoints(seq + "/gt/landmarks3d.json")};
+}
+
+FrameObservations ReadObservations(const SmallDdcScene& scene, int frame) {
+  FrameObservations observations;
+  for (int c = 0; c < scene.sequence.rig().Size(); ++c) {
+    observations.keypoints.push_back(
+        scene.sequence.ReadLandmarkDetections(c, frame, scene.character.landmarks));
+    observations.distance_fields.emplace_back(scene.sequence.ReadMask(c, frame));
+  }
+  return observations;
+}
+
+// Mean distance (mm) of a solution's landmarks to the truth.
+double MeanLandmarkError(const SmallDdcScene& scene, const std::vector<Eigen::Vector3d>& landmarks,
+                         int frame) {
+  double error = 0;
+  const LandmarkSet& set = scene.character.landmarks;
+  for (int m = 0; m < set.Size(); ++m) {
+    for (const auto& [name, p] : scene.truth.at(frame))
+      if (name == set.landmarks[m].name) error += (landmarks[m] - p).norm();
+  }
+  return error / set.Size();
+}
+
+TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const SmallDdcScene scene =
+      LoadScene(testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl"), 8, 3.0, 0.02, 0.01));
+  const Sequence& sequence = scene.sequence;
+  const Character& character = scene.character;
   MvblOptions options;
   options.deformation_iterations = 8;
-  MvblSolver solver(character, &graph, sequence.rig(), options);
-  const DeformationLayer layer(character, graph);
+  MvblSolver solver(character, &scene.graph, sequence.rig(), options);
+  const DeformationLayer layer(character, scene.graph);
   Rasterizer rasterizer;
   std::unique_ptr<MvblFrameResult> previous;
   for (int frame : sequence.info().frames) {
-    FrameObservations observations;
-    std::vector<cv::Mat> masks;
-    for (int c = 0; c < sequence.rig().Size(); ++c) {
-      observations.keypoints.push_back(
-          sequence.ReadLandmarkDetections(c, frame, character.landmarks));
-      masks.push_back(sequence.ReadMask(c, frame));
-      observations.distance_fields.emplace_back(masks.back());
-    }
-    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
+    const MvblFrameResult result =
+        solver.SolveFrame(ReadObservations(scene, frame), previous.get());
     // Pose: landmarks within 15 mm of the truth on average (3 px detection noise).
-    const std::vector<Eigen::Vector3d> landmarks = solver.Landmarks(result);
-    double error = 0;
-    for (int m = 0; m < character.landmarks.Size(); ++m) {
-      for (const auto& [name, p] : truth.at(frame))
-        if (name == character.landmarks.landmarks[m].name) error += (landmarks[m] - p).norm();
-    }
-    error /= character.landmarks.Size();
+    const double error = MeanLandmarkError(scene, solver.Landmarks(result), frame);
     EXPECT_LT(error, 15.0) << "frame " << frame;
     // Deformation: the silhouettes fit better than the posed template.
     std::vector<RigidTransformd> world_from_joint;
@@ -77,7 +99,7 @@ TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
         rasterizer.RenderCoverage(sequence.rig().cameras[c], character.mesh.faces, projected,
                                   &coverage);
         (out == &posed ? iou_posed : iou_deformed) +=
-            MaskIoU(coverage, masks[c]) / sequence.rig().Size();
+            MaskIoU(coverage, sequence.ReadMask(c, frame)) / sequence.rig().Size();
       }
     }
     EXPECT_GT(iou_deformed, iou_posed + 1.0) << "frame " << frame;
@@ -97,26 +119,15 @@ TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
 // only takes steps that do), moves the pose, and keeps the landmarks near the truth.
 TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
   DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
-  const std::string seq =
-      testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl_refine"), 6, 3.0);
-  const Sequence sequence = Sequence::Open(seq);
-  const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
-  const EmbeddedGraph graph =
-      BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadObj(testing::DdcPath("ddc_graph.obj")),
-                                      character.vertex_rigidity, LandmarkRestPositions(character));
-  const FramePoints truth = ReadFramePoints(seq + "/gt/landmarks3d.json");
+  const SmallDdcScene scene =
+      LoadScene(testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl_refine"), 6, 3.0));
   MvblOptions options;
-  MvblSolver plain(character, &graph, sequence.rig(), options);
+  MvblSolver plain(scene.character, &scene.graph, scene.sequence.rig(), options);
   options.refinement_iterations = 3;
-  MvblSolver refined(character, &graph, sequence.rig(), options);
+  MvblSolver refined(scene.character, &scene.graph, scene.sequence.rig(), options);
   std::unique_ptr<MvblFrameResult> previous;
   for (int frame : {40, 41}) {
-    FrameObservations observations;
-    for (int c = 0; c < sequence.rig().Size(); ++c) {
-      observations.keypoints.push_back(
-          sequence.ReadLandmarkDetections(c, frame, character.landmarks));
-      observations.distance_fields.emplace_back(sequence.ReadMask(c, frame));
-    }
+    const FrameObservations observations = ReadObservations(scene, frame);
     const MvblFrameResult stages = plain.SolveFrame(observations, previous.get());
     const MvblFrameResult result = refined.SolveFrame(observations, previous.get());
     EXPECT_EQ(stages.refinement_iterations, 0);
@@ -124,13 +135,8 @@ TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
     EXPECT_LT(result.refinement_cost_after, result.refinement_cost_before) << "frame " << frame;
     EXPECT_GT((result.dofs - stages.dofs).norm(), 0.0);
     EXPECT_EQ(result.cost_after.size(), 5u);  // all five terms reported
-    const std::vector<Eigen::Vector3d> landmarks = refined.Landmarks(result);
-    double error = 0;
-    for (int m = 0; m < character.landmarks.Size(); ++m) {
-      for (const auto& [name, p] : truth.at(frame))
-        if (name == character.landmarks.landmarks[m].name) error += (landmarks[m] - p).norm();
-    }
-    EXPECT_LT(error / character.landmarks.Size(), 15.0) << "frame " << frame;
+    EXPECT_LT(MeanLandmarkError(scene, refined.Landmarks(result), frame), 15.0)
+        << "frame " << frame;
     previous = std::make_unique<MvblFrameResult>(result);
   }
 }

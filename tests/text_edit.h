@@ -1,0 +1,18 @@
+// Editing test inputs: bad-input tests break one token of a valid file's text.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace deepcap::testing {
+
+// `text` with the first `from` replaced by `to`; a test failure when `from` is absent.
+inline std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+}  // namespace deepcap::testing
