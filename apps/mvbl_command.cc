@@ -93,14 +93,9 @@ void WriteOutputs(const std::string& out, const MvblOutputs& o) {
   WriteJsonFile(out + "/report.json", o.report);
 }
 
-nlohmann::json CostsToJson(const std::map<LossTerm, double>& costs) {
-  static const std::map<LossTerm, const char*> names = {{kKeypointTerm, "keypoint"},
-                                                        {kLimitTerm, "limit"},
-                                                        {kSilhouetteTerm, "silhouette"},
-                                                        {kKeypointGraphTerm, "keypoint_graph"},
-                                                        {kArapTerm, "arap"}};
+nlohmann::json CostsToJson(const std::map<std::string, double>& costs) {
   nlohmann::json json = nlohmann::json::object();
-  for (const auto& [term, cost] : costs) json[names.at(term)] = cost;
+  for (const auto& [term, cost] : costs) json[term] = cost;
   return json;
 }
 

@@ -130,11 +130,16 @@ double FrameEnergy::Evaluate(unsigned groups, Eigen::VectorXd* gradient) {
   return cost;
 }
 
-std::map<LossTerm, double> FrameEnergy::CostPerTerm() {
+std::map<std::string, double> FrameEnergy::CostPerTerm() {
+  static const std::map<LossTerm, const char*> names = {{kKeypointTerm, "keypoint"},
+                                                        {kLimitTerm, "limit"},
+                                                        {kSilhouetteTerm, "silhouette"},
+                                                        {kKeypointGraphTerm, "keypoint_graph"},
+                                                        {kArapTerm, "arap"}};
   // One model evaluation for all terms, then each functor directly (Problem::Evaluate per term
   // builds a program and re-runs the evaluation callback each time).
   state_->Update();
-  std::map<LossTerm, double> costs;
+  std::map<std::string, double> costs;
   std::vector<double> residuals;
   std::vector<double*> blocks;
   for (const auto& [term, ids] : blocks_by_term_) {
@@ -153,7 +158,7 @@ std::map<LossTerm, double> FrameEnergy::CostPerTerm() {
       }
       total += 0.5 * squared;
     }
-    costs[term] = total;
+    costs[names.at(term)] = total;
   }
   return costs;
 }

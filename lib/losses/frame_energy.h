@@ -11,6 +11,7 @@
 
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "losses/frame_state.h"
@@ -79,8 +80,9 @@ class FrameEnergy {
   // Total cost at the current parameters (Ceres' 1/2 sum of robustified squared residuals) and,
   // if `gradient` is not null, its gradient w.r.t. `groups` (in Blocks(groups) order).
   double Evaluate(unsigned groups, Eigen::VectorXd* gradient);
-  // Cost of each term at the current parameters.
-  std::map<LossTerm, double> CostPerTerm();
+  // Cost of each term at the current parameters, keyed by term name ("keypoint", "limit",
+  // "silhouette", "keypoint_graph", "arap").
+  std::map<std::string, double> CostPerTerm();
 
   // The observations passed at construction were changed in place (the next frame of a reused
   // energy: same cameras, same landmarks); the functors that copy detections re-read them.

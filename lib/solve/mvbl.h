@@ -68,7 +68,7 @@ struct MvblFrameResult {
   Eigen::VectorXd dofs;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, mm
   std::vector<double> node_euler, node_translation;       // A, T (empty without a graph)
-  std::map<LossTerm, double> cost_before, cost_after;
+  std::map<std::string, double> cost_before, cost_after;  // by term name
   int pose_iterations = 0, deformation_iterations = 0, refinement_iterations = 0;
   double pose_seconds = 0, deformation_seconds = 0, refinement_seconds = 0;
   // The joint energy (all terms and the DOF prior) before and after the refinement.

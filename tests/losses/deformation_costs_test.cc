@@ -207,7 +207,7 @@ TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
   std::normal_distribution<double> n;
   for (double& a : euler) a = 0.05 * n(rng);
   for (double& t : translation) t = 5.0 * n(rng);
-  std::map<LossTerm, double> full;
+  std::map<std::string, double> full;
   for (int rows : {0, 4}) {
     LossWeights weights;
     weights.arap = 0.5;  // a non-unit weight and the soft-L1 loss inside the per-term sums
@@ -216,7 +216,7 @@ TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
     energy.state().dofs = *pose_;
     std::copy(euler.begin(), euler.end(), energy.state().node_euler.begin());
     std::copy(translation.begin(), translation.end(), energy.state().node_translation.begin());
-    const std::map<LossTerm, double> costs = energy.CostPerTerm();
+    const std::map<std::string, double> costs = energy.CostPerTerm();
     ASSERT_EQ(costs.size(), 3u);
     double sum = 0;
     for (const auto& [term, cost] : costs) {
