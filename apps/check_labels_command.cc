@@ -9,8 +9,10 @@
 
 #include "apps/commands.h"
 #include "core/frame_selection.h"
+#include "core/string_list.h"
 #include "io/json_util.h"
 #include "io/sequence.h"
+#include "solve/frame_observations_io.h"
 #include "solve/label_check.h"
 
 DECLARE_string(dataset);
@@ -24,14 +26,7 @@ int RunCheckLabels() {
   UseOneOpenMpThreadUnlessSet();
   if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
   if (FLAGS_out.empty()) throw Error("--out: expected a report path");
-  std::vector<std::string> names;
-  for (size_t start = 0; !FLAGS_cameras.empty();) {
-    const size_t end = FLAGS_cameras.find(',', start);
-    names.push_back(FLAGS_cameras.substr(start, end == std::string::npos ? end : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  const Sequence sequence = Sequence::Open(FLAGS_dataset, names);
+  const Sequence sequence = Sequence::Open(FLAGS_dataset, SplitList(FLAGS_cameras));
   CharacterOptions character_options;
   character_options.landmarks_path = sequence.LandmarksPath();
   const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
@@ -40,11 +35,9 @@ int RunCheckLabels() {
   for (int index : ParseFrameSelection(FLAGS_frames, static_cast<int>(all.size()))) {
     LabelCheckFrame frame;
     frame.frame = all[index];
-    for (int c = 0; c < sequence.rig().Size(); ++c) {
-      frame.keypoints.push_back(sequence.ReadLandmarkDetections(
-          c, frame.frame, character.landmarks, -1, MissingKeypoints::kNoDetection));
-      frame.masks.push_back(sequence.ReadMask(c, frame.frame));
-    }
+    frame.keypoints =
+        ReadFrameObservations(sequence, frame.frame, character.landmarks, {}, &frame.masks)
+            .keypoints;
     frames.push_back(std::move(frame));
   }
   FitLabelCheckFrames(character, sequence.rig(), &frames);

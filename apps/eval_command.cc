@@ -6,7 +6,6 @@
 // and prints a paper-style table.
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 
 #include "apps/commands.h"
 #include "core/atomic_file.h"
+#include "core/string_list.h"
 #include "eval/evaluation.h"
 #include "io/sequence.h"
 
@@ -30,29 +30,14 @@ DEFINE_string(plot, "", "draw the 3DPCK-versus-threshold curve (PNG)");
 DECLARE_string(out);
 
 namespace deepcap {
-namespace {
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    if (!part.empty()) parts.push_back(part);
-  }
-  return parts;
-}
-
-}  // namespace
-
 int RunEval() {
   if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
   if (FLAGS_prediction.empty() == FLAGS_compare.empty()) {
     throw Error("--prediction or --compare: expected exactly one of them");
   }
-  const std::vector<std::string> dirs = FLAGS_compare.empty()
-                                            ? std::vector<std::string>{FLAGS_prediction}
-                                            : SplitCommas(FLAGS_compare);
-  std::vector<std::string> labels = SplitCommas(FLAGS_labels);
+  const std::vector<std::string> dirs =
+      FLAGS_compare.empty() ? std::vector<std::string>{FLAGS_prediction} : SplitList(FLAGS_compare);
+  std::vector<std::string> labels = SplitList(FLAGS_labels);
   if (!labels.empty() && labels.size() != dirs.size()) {
     throw Error("--labels: expected " + std::to_string(dirs.size()) + " names, found " +
                 std::to_string(labels.size()));

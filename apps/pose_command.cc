@@ -22,7 +22,7 @@
 #include "io/skeletool_meshes.h"
 #include "io/skeletool_motion.h"
 #include "layers/deformation_layer.h"
-#include "layers/skinning.h"
+#include "layers/posed_surface.h"
 #include "model/kinematics.h"
 
 DEFINE_string(motion, "",
@@ -96,13 +96,8 @@ int RunPose() {
   }
   if (!FLAGS_mesh_out.empty()) std::filesystem::create_directories(FLAGS_mesh_out);
   MeshSequence meshes;
-  std::vector<RigidTransformd> rest_joint_from_world;
-  if (character) {
-    ComputeWorldFromJoint(skeleton, character->rest_dofs.data(), &rest_joint_from_world);
-    for (RigidTransformd& t : rest_joint_from_world) t = t.Inverse();
-  }
-  DeformationOutput<double> deformed;
-  std::vector<RigidTransformd> bone_transforms;
+  const SkinningMethod skinning =
+      FLAGS_skinning == "dqs" ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinearBlend;
 
   FramePoints joints, markers, landmarks;
   std::vector<RigidTransformd> world_from_joint;
@@ -127,20 +122,14 @@ int RunPose() {
     }
     if (!want_meshes) continue;
     Mesh posed = character->mesh;
-    if (layer) {
-      const auto it = deformation.frames.find(id);
-      const bool has = it != deformation.frames.end();
-      layer->Evaluate(world_from_joint, has ? it->second.euler.data() : nullptr,
-                      has ? it->second.translation.data() : nullptr, nullptr, false, &deformed);
-      posed.vertices = deformed.vertices;
-    } else {
-      ComputeBoneTransforms(character->skin, world_from_joint, rest_joint_from_world,
-                            &bone_transforms);
-      SkinPoints(
-          character->skin, bone_transforms, character->mesh.vertices,
-          FLAGS_skinning == "dqs" ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinearBlend,
-          &posed.vertices);
+    std::vector<double> node_euler, node_translation;  // a frame without an entry: undeformed
+    if (const auto it = deformation.frames.find(id); it != deformation.frames.end()) {
+      const NodeDeformation& d = it->second;
+      node_euler.assign(d.euler.data(), d.euler.data() + d.euler.size());
+      node_translation.assign(d.translation.data(), d.translation.data() + d.translation.size());
     }
+    posed.vertices = PosedSurface(*character, layer ? &*layer : nullptr, motion.frames[f],
+                                  Eigen::Vector3d::Zero(), node_euler, node_translation, skinning);
     if (!FLAGS_mesh_out.empty()) {
       char name[32];
       std::snprintf(name, sizeof(name), "%06d.%s", id, FLAGS_mesh_format.c_str());

@@ -1,21 +1,11 @@
 #include "core/frame_selection.h"
 
 #include "core/error.h"
+#include "core/string_list.h"
 #include "core/text_file.h"
 
 namespace deepcap {
 namespace {
-
-std::vector<std::string> Split(const std::string& s, char separator) {
-  std::vector<std::string> parts;
-  size_t start = 0;
-  while (true) {
-    const size_t end = s.find(separator, start);
-    parts.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) return parts;
-    start = end + 1;
-  }
-}
 
 int ParseIndex(const std::string& spec, const std::string& token) {
   int value;
@@ -33,7 +23,7 @@ std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames) {
     return frames;
   }
   if (spec.find(':') != std::string::npos) {
-    const std::vector<std::string> parts = Split(spec, ':');
+    const std::vector<std::string> parts = SplitList(spec, ':', /*keep_empty=*/true);
     if (parts.size() > 3) throw Error("frames '" + spec + "': expected a:b[:step]");
     const int begin = parts[0].empty() ? 0 : ParseIndex(spec, parts[0]);
     const int end = parts[1].empty() ? num_frames : ParseIndex(spec, parts[1]);
@@ -45,7 +35,7 @@ std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames) {
     for (int f = begin; f < end; f += step) frames.push_back(f);
     return frames;
   }
-  for (const std::string& part : Split(spec, ',')) {
+  for (const std::string& part : SplitList(spec, ',', /*keep_empty=*/true)) {
     const int f = ParseIndex(spec, part);
     if (f >= num_frames)
       throw Error("frames '" + spec + "': frame " + part + " is outside [0, " +
@@ -53,6 +43,22 @@ std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames) {
     frames.push_back(f);
   }
   return frames;
+}
+
+Shard ParseShard(const std::string& spec) {
+  Shard shard;
+  if (spec.empty()) return shard;
+  const std::vector<std::string> parts = SplitList(spec, '/', /*keep_empty=*/true);
+  if (parts.size() != 2 || !ParseInt(parts[0], &shard.index) || !ParseInt(parts[1], &shard.count) ||
+      shard.count <= 0 || shard.index < 0 || shard.index >= shard.count)
+    throw Error("--shard: expected i/n with 0 <= i < n, found '" + spec + "'");
+  return shard;
+}
+
+std::vector<int> ShardFrames(const std::vector<int>& frames, const Shard& shard) {
+  const size_t begin = frames.size() * shard.index / shard.count;
+  const size_t end = frames.size() * (shard.index + 1) / shard.count;
+  return std::vector<int>(frames.begin() + begin, frames.begin() + end);
 }
 
 }  // namespace deepcap

@@ -1,5 +1,6 @@
 // Frame selections as given on command lines: "" (all), "0,10,20" (a list) or "a:b[:step]"
-// (the half-open range [a, b) every step frames; b may be omitted for "to the end").
+// (the half-open range [a, b) every step frames; b may be omitted for "to the end"), and shards
+// ("i/n") that split a selection over a cluster.
 #pragma once
 
 #include <string>
@@ -10,5 +11,18 @@ namespace deepcap {
 // Frame indices in [0, num_frames) selected by `spec`. Throws Error naming the flag text when the
 // spec is malformed or selects a frame outside the range.
 std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames);
+
+// A cluster array job's share of a frame list: the index-th (0-based) of count contiguous chunks.
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+
+// "i/n" with 0 <= i < n; "" is the whole list (0/1). Throws Error "--shard: expected i/n with
+// 0 <= i < n, found '<spec>'" (it names the flag whose syntax this is).
+Shard ParseShard(const std::string& spec);
+// Chunk i of n takes frames [size * i / n, size * (i + 1) / n): sizes differ by at most one, the
+// later chunks are the larger, and the chunks of 0/n ... n-1/n join to `frames`.
+std::vector<int> ShardFrames(const std::vector<int>& frames, const Shard& shard);
 
 }  // namespace deepcap

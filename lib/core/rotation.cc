@@ -16,4 +16,17 @@ Eigen::Vector3d RotationMatrixToAxisAngle(const Eigen::Matrix3d& r) {
   return v * (angle / s);
 }
 
+void EulerZYXDerivatives(const double* euler, Eigen::Matrix3d derivatives[3]) {
+  const Eigen::Matrix3d rx = RotationX(euler[0]), ry = RotationY(euler[1]),
+                        rz = RotationZ(euler[2]);
+  // d/da Rx(a) = Rx(a) [e_x]_x, and likewise for y and z.
+  Eigen::Matrix3d kx, ky, kz;
+  kx << 0, 0, 0, 0, 0, -1, 0, 1, 0;
+  ky << 0, 0, 1, 0, 0, 0, -1, 0, 0;
+  kz << 0, -1, 0, 1, 0, 0, 0, 0, 0;
+  derivatives[0] = rz * ry * rx * kx;
+  derivatives[1] = rz * ry * ky * rx;
+  derivatives[2] = rz * kz * ry * rx;
+}
+
 }  // namespace deepcap

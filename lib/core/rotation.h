@@ -66,6 +66,10 @@ Matrix3<T> EulerZYXToRotationMatrix(const T* euler) {
   return r;
 }
 
+// dR/da, dR/db, dR/dc of R = EulerZYXToRotationMatrix((a, b, c)) = Rz(c) Ry(b) Rx(a): the
+// analytic Jacobians of the embedded graph's node rotations use them.
+void EulerZYXDerivatives(const double* euler, Eigen::Matrix3d derivatives[3]);
+
 // Inverse of EulerZYXToRotationMatrix with b in [-pi/2, pi/2]; at gimbal lock a is set to 0.
 inline Eigen::Vector3d RotationMatrixToEulerZYX(const Eigen::Matrix3d& r) {
   const double sb = -r(2, 0);

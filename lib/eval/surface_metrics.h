@@ -7,14 +7,11 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "io/mask_iou.h"  // MaskIoU, the per-camera measure
 #include "model/camera.h"
 #include "render/rasterizer.h"
 
 namespace deepcap {
-
-// Intersection over union (%) of the non-zero pixels of two CV_8U masks of one size (throws
-// Error otherwise). Two empty masks agree perfectly: 100.
-double MaskIoU(const cv::Mat& a, const cv::Mat& b);
 
 struct SurfaceFrameMetrics {
   int frame = 0;

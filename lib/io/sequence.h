@@ -55,7 +55,8 @@ std::string GroundTruthDeformationPath(const std::string& dir);
 std::string GroundTruthMeshesPath(const std::string& dir);
 }  // namespace sequence_layout
 
-// What ReadLandmarkDetections does when a keypoints file does not exist.
+// What ReadLandmarkDetections does when a keypoints file does not exist. Whole frames for the
+// losses are read with kNoDetection, the one policy (solve/frame_observations_io.h).
 enum class MissingKeypoints {
   kError,        // throw an Error naming the file (synthetic sequences have every file)
   kNoDetection,  // all confidences 0 (real sequences where OpenPose skipped a frame)

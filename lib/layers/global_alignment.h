@@ -43,6 +43,10 @@ class GlobalAlignment {
   static GlobalAlignment FromDetections(const Rig& rig,
                                         const std::vector<std::vector<Eigen::Vector3d>>& keypoints,
                                         int num_landmarks, double min_confidence);
+  // The same in place, reusing this object's storage (no allocation once sized): for a reused
+  // loss re-targeted to another sample's detections.
+  void Reset(const Rig& rig, const std::vector<std::vector<Eigen::Vector3d>>& keypoints,
+             int num_landmarks, double min_confidence);
 
   int NumLandmarks() const { return static_cast<int>(jacobians_.size()); }
   const std::vector<AlignmentRay>& rays() const { return rays_; }
@@ -81,7 +85,10 @@ class GlobalAlignment {
   }
 
  private:
+  void Solve(int num_landmarks);  // W, G_m and the offset from rays_
+
   std::vector<AlignmentRay> rays_;
+  std::vector<Eigen::Matrix3d> per_landmark_;  // A_m = sum_c sigma (I - D), scratch
   Eigen::Matrix3d w_ = Eigen::Matrix3d::Zero();
   bool regularized_ = false;
   std::vector<bool> used_;

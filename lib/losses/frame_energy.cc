@@ -1,184 +1,227 @@
 #include "losses/frame_energy.h"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "core/error.h"
-#include "losses/arap_cost.h"
-#include "losses/keypoint_graph_cost.h"
-#include "losses/limit_cost.h"
-#include "losses/silhouette_cost.h"
 
 namespace deepcap {
 
+class FrameEnergy::Sink final : public ResidualBlockSink {
+ public:
+  Sink(FrameEnergy* energy, int term) : energy_(energy), term_(term) {}
+
+  void Add(std::unique_ptr<ceres::CostFunction> cost, std::unique_ptr<ceres::LossFunction> loss,
+           const std::vector<double*>& parameters) override {
+    const std::vector<int32_t>& sizes = cost->parameter_block_sizes();
+    if (sizes.size() != parameters.size())
+      throw Error(std::string("frame energy: the ") + energy_->terms_[term_]->name() +
+                  " term gave a block with the wrong number of parameter blocks");
+    Block block;
+    block.term = term_;
+    block.parameters = parameters;
+    const FrameParameters& storage = energy_->parameters();
+    for (size_t p = 0; p < parameters.size(); ++p) {
+      ParameterGroup group;
+      int index;
+      if (!storage.Locate(parameters[p], &group, &index))
+        throw Error(std::string("frame energy: the ") + energy_->terms_[term_]->name() +
+                    " term gave a parameter block outside the frame's parameters");
+      block.groups.push_back(group);
+      block.indices.push_back(index);
+    }
+    block.cost = std::move(cost);
+    block.loss = std::move(loss);
+    energy_->blocks_.push_back(std::move(block));
+  }
+
+ private:
+  FrameEnergy* energy_;
+  int term_;
+};
+
 FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
                          const FrameObservations& observations, const LossWeights& weights,
-                         unsigned terms)
+                         unsigned terms, const LossLayout& layout)
+    : FrameEnergy(character, graph, rig, observations, MakeTerms(terms, weights, layout),
+                  StateOptions(layout)) {}
+
+FrameEnergy::FrameEnergy(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
+                         const FrameObservations& observations,
+                         std::vector<std::unique_ptr<EnergyTerm>> terms,
+                         const FrameStateOptions& state_options)
     : character_(character),
       graph_(graph),
       rig_(rig),
       observations_(observations),
-      weights_(weights),
-      terms_(terms) {
-  if ((terms & kDeformationTerms) && !graph)
-    throw Error("frame energy: deformation terms need a graph");
-  state_ = std::make_unique<FrameState>(character, graph, rig);
-  state_->depth_aware_boundary = weights.depth_aware_boundary;
-  state_->pose_derivatives = weights.couple_pose;
-  if (weights.data_to_model) {
-    if (static_cast<int>(observations.contours.size()) != rig.Size())
-      throw Error(
-          "frame energy: the data-to-model term needs the masks' contours for every camera");
-    state_->contours = &observations.contours;
+      state_(std::make_unique<FrameState>(character, graph, rig, state_options)),
+      terms_(std::move(terms)) {
+  ModelNeeds needs;
+  for (const auto& term : terms_) needs |= term->needs();
+  state_->SetNeeds(needs);
+  state_->SetContours(&observations_.contours);
+  state_->SetWorldFromModel(observations_.world_from_model);
+  const TermContext context{character, graph, rig, *state_, observations_};
+  for (int t = 0; t < NumTerms(); ++t) {
+    for (int u = 0; u < t; ++u)
+      if (std::string(terms_[u]->name()) == terms_[t]->name())
+        throw Error(std::string("frame energy: two terms are named ") + terms_[t]->name());
+    Sink sink(this, t);
+    terms_[t]->AddResidualBlocks(context, &sink);
   }
+  size_t residuals = 0, jacobian = 0, parameter_blocks = 0;
+  for (const Block& block : blocks_) {
+    const size_t rows = block.cost->num_residuals();
+    size_t columns = 0;
+    for (int32_t size : block.cost->parameter_block_sizes()) columns += size;
+    residuals = std::max(residuals, rows);
+    jacobian = std::max(jacobian, rows * columns);
+    parameter_blocks = std::max(parameter_blocks, block.parameters.size());
+  }
+  residuals_.resize(residuals);
+  jacobians_.resize(jacobian);
+  jacobian_blocks_.resize(parameter_blocks);
+  term_costs_.assign(terms_.size(), 0.0);
+}
+
+FrameEnergy::~FrameEnergy() = default;
+
+ceres::Problem& FrameEnergy::problem() {
+  if (problem_) return *problem_;
   ceres::Problem::Options options;
   options.evaluation_callback = state_.get();
-  options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(options);
-  std::vector<double> lambda = weights.landmark_weights;
-  if (lambda.empty()) lambda.assign(character.landmarks.Size(), 1.0);
-
-  if (terms & kKeypointTerm) {
-    KeypointCostOptions kp;
-    kp.weight = weights.keypoint;
-    keypoint_cost_ =
-        new KeypointCost(character.skeleton, character.landmarks, rig, observations, kp);
-    keypoint_cost_->SetLandmarkWeights(lambda);
-    AddBlock(kKeypointTerm, keypoint_cost_, nullptr, {dofs_block(), translation_block()});
-  }
-  if (terms & kLimitTerm) {
-    AddBlock(kLimitTerm, new LimitCost(character.skeleton, weights.limit), nullptr, {dofs_block()});
-  }
-  if (terms & kSilhouetteTerm) {
-    for (int i = 0; i < character.mesh.NumVertices(); ++i) {
-      std::vector<double*> blocks;
-      for (int e = graph->vertex_begin[i]; e < graph->vertex_begin[i + 1]; ++e) {
-        blocks.push_back(euler_block(graph->vertex_node[e]));
-        blocks.push_back(node_translation_block(graph->vertex_node[e]));
-      }
-      if (weights.couple_pose) blocks.insert(blocks.end(), {dofs_block(), translation_block()});
-      AddBlock(kSilhouetteTerm,
-               new SilhouetteCost(*state_, observations, i, weights.silhouette,
-                                  weights.data_to_model_weight, weights.silhouette_rows,
-                                  weights.couple_pose),
-               nullptr, blocks);
-    }
-  }
-  if (terms & kKeypointGraphTerm) {
-    for (int m = 0; m < character.landmarks.Size(); ++m) AddKeypointGraphBlock(m, lambda[m]);
-  }
-  if (terms & kArapTerm) {
-    for (int e = 0; e < graph->NumEdges(); ++e) {
-      const int k = graph->edges[e][0], l = graph->edges[e][1];
-      for (const auto& [from, to] : {std::pair{k, l}, std::pair{l, k}}) {
-        AddBlock(kArapTerm, MakeArapCost(*graph, from, to).release(),
-                 MakeArapLoss(weights.arap, graph->edge_weight[e], weights.arap_soft_l1_scale_mm)
-                     .release(),
-                 {euler_block(from), node_translation_block(from), node_translation_block(to)});
-      }
-    }
-  }
-}
-
-void FrameEnergy::AddBlock(LossTerm term, ceres::CostFunction* cost, ceres::LossFunction* loss,
-                           const std::vector<double*>& blocks) {
-  blocks_by_term_[term].push_back(problem_->AddResidualBlock(cost, loss, blocks));
-}
-
-void FrameEnergy::AddKeypointGraphBlock(int landmark, double lambda) {
-  const int g = graph_->landmark_node[landmark];
-  std::vector<double*> blocks = {euler_block(g), node_translation_block(g)};
-  if (weights_.couple_pose) blocks.insert(blocks.end(), {dofs_block(), translation_block()});
-  AddBlock(kKeypointGraphTerm,
-           MakeKeypointGraphCost(*state_, observations_, landmark, weights_.keypoint_graph, lambda,
-                                 weights_.couple_pose)
-               .release(),
-           nullptr, blocks);
-}
-
-std::vector<double*> FrameEnergy::Blocks(unsigned groups) {
-  std::vector<double*> blocks;
-  auto add = [&](double* block) {
-    if (problem_->HasParameterBlock(block)) blocks.push_back(block);
-  };
-  if (groups & kDofsGroup) add(dofs_block());
-  if (groups & kTranslationGroup) add(translation_block());
-  if (groups & kNodeEulerGroup)
-    for (int k = 0; k < state_->NumNodes(); ++k) add(euler_block(k));
-  if (groups & kNodeTranslationGroup)
-    for (int k = 0; k < state_->NumNodes(); ++k) add(node_translation_block(k));
-  return blocks;
+  for (Block& block : blocks_)
+    problem_->AddResidualBlock(block.cost.get(), block.loss.get(), block.parameters);
+  return *problem_;
 }
 
 void FrameEnergy::SetGroupsConstant(unsigned groups, bool constant) {
-  for (double* block : Blocks(groups)) {
-    if (constant) {
-      problem_->SetParameterBlockConstant(block);
-    } else {
-      problem_->SetParameterBlockVariable(block);
-    }
-  }
-}
-
-double FrameEnergy::Evaluate(unsigned groups, Eigen::VectorXd* gradient) {
-  ceres::Problem::EvaluateOptions options;
-  options.parameter_blocks = Blocks(groups);
-  options.apply_loss_function = true;
-  options.num_threads = 1;
-  double cost = 0;
-  std::vector<double> g;
-  problem_->Evaluate(options, &cost, nullptr, gradient ? &g : nullptr, nullptr);
-  if (gradient) *gradient = Eigen::Map<Eigen::VectorXd>(g.data(), static_cast<int>(g.size()));
-  return cost;
-}
-
-std::map<std::string, double> FrameEnergy::CostPerTerm() {
-  static const std::map<LossTerm, const char*> names = {{kKeypointTerm, "keypoint"},
-                                                        {kLimitTerm, "limit"},
-                                                        {kSilhouetteTerm, "silhouette"},
-                                                        {kKeypointGraphTerm, "keypoint_graph"},
-                                                        {kArapTerm, "arap"}};
-  // One model evaluation for all terms, then each functor directly (Problem::Evaluate per term
-  // builds a program and re-runs the evaluation callback each time).
-  state_->Update();
-  std::map<std::string, double> costs;
-  std::vector<double> residuals;
+  ceres::Problem& p = problem();
   std::vector<double*> blocks;
-  for (const auto& [term, ids] : blocks_by_term_) {
-    double total = 0;
-    for (ceres::ResidualBlockId id : ids) {
-      const ceres::CostFunction* cost = problem_->GetCostFunctionForResidualBlock(id);
-      residuals.resize(cost->num_residuals());
-      problem_->GetParameterBlocksForResidualBlock(id, &blocks);
-      cost->Evaluate(blocks.data(), residuals.data(), nullptr);
-      double squared = 0;
-      for (double r : residuals) squared += r * r;
-      if (const ceres::LossFunction* loss = problem_->GetLossFunctionForResidualBlock(id)) {
-        double rho[3];
-        loss->Evaluate(squared, rho);
-        squared = rho[0];
-      }
-      total += 0.5 * squared;
-    }
-    costs[names.at(term)] = total;
+  if (groups & kDofsGroup) blocks.push_back(dofs_block());
+  if (groups & kTranslationGroup) blocks.push_back(translation_block());
+  for (int k = 0; k < state_->NumNodes(); ++k) {
+    if (groups & kNodeEulerGroup) blocks.push_back(euler_block(k));
+    if (groups & kNodeTranslationGroup) blocks.push_back(node_translation_block(k));
   }
-  return costs;
+  for (double* block : blocks) {
+    if (!p.HasParameterBlock(block)) continue;
+    if (constant) {
+      p.SetParameterBlockConstant(block);
+    } else {
+      p.SetParameterBlockVariable(block);
+    }
+  }
 }
 
-void FrameEnergy::ObservationsChanged() {
-  if (keypoint_cost_) keypoint_cost_->SetDetections(observations_.keypoints);
+void FrameEnergy::SetObservations(const FrameObservations& observations) {
+  // Assignment reuses the storage of vectors of the same size (no allocation once warm); the
+  // distance fields' images are shared, not copied.
+  observations_.keypoints = observations.keypoints;
+  observations_.distance_fields = observations.distance_fields;
+  observations_.contours = observations.contours;
+  observations_.world_from_model = observations.world_from_model;
+  observations_.frame = observations.frame;
+  observations_.input_camera = observations.input_camera;
+  state_->SetWorldFromModel(observations_.world_from_model);
+  for (const auto& term : terms_) term->ObservationsChanged(observations_);
 }
 
 void FrameEnergy::SetLandmarkWeights(const std::vector<double>& lambda) {
   if (static_cast<int>(lambda.size()) != character_.landmarks.Size())
     throw Error("frame energy: expected one landmark weight per landmark");
-  weights_.landmark_weights = lambda;
-  if (keypoint_cost_) keypoint_cost_->SetLandmarkWeights(lambda);
-  // The keypoint-graph functors bake lambda in; rebuild them.
-  if (terms_ & kKeypointGraphTerm) {
-    for (ceres::ResidualBlockId id : blocks_by_term_[kKeypointGraphTerm])
-      problem_->RemoveResidualBlock(id);
-    blocks_by_term_[kKeypointGraphTerm].clear();
-    for (int m = 0; m < character_.landmarks.Size(); ++m) AddKeypointGraphBlock(m, lambda[m]);
+  for (const auto& term : terms_) term->SetLandmarkWeights(lambda);
+}
+
+std::string FrameEnergy::FailureMessage(int term, const char* cause) const {
+  std::string where = "frame energy";
+  if (observations_.frame >= 0) where = "frame " + std::to_string(observations_.frame);
+  if (observations_.input_camera >= 0)
+    where += ", input camera " + std::to_string(observations_.input_camera);
+  return where + ": the " + terms_[term]->name() + " term cannot be evaluated: " + cause;
+}
+
+bool FrameEnergy::TryEvaluate(unsigned groups, double* cost, Eigen::VectorXd* gradient,
+                              std::string* error) {
+  const FrameParameters& parameters = state_->parameters();
+  int offsets[4] = {-1, -1, -1, -1};  // by group bit index
+  if (gradient) {
+    const int size = parameters.GroupsSize(groups);
+    if (gradient->size() != size) gradient->resize(size);
+    gradient->setZero();
+    for (int g = 0; g < 4; ++g)
+      offsets[g] = parameters.GroupOffset(groups, static_cast<ParameterGroup>(1u << g));
   }
+  state_->PrepareForEvaluation(gradient != nullptr, true);
+  std::fill(term_costs_.begin(), term_costs_.end(), 0.0);
+  for (const Block& block : blocks_) {
+    const std::vector<int32_t>& sizes = block.cost->parameter_block_sizes();
+    const int rows = block.cost->num_residuals();
+    const int num_blocks = static_cast<int>(sizes.size());
+    bool any_jacobian = false;
+    if (gradient) {
+      double* next = jacobians_.data();
+      for (int p = 0; p < num_blocks; ++p) {
+        const int offset = offsets[__builtin_ctz(block.groups[p])];
+        jacobian_blocks_[p] = offset >= 0 ? next : nullptr;
+        if (offset >= 0) {
+          next += rows * sizes[p];
+          any_jacobian = true;
+        }
+      }
+    }
+    double* residuals = residuals_.data();
+    if (!block.cost->Evaluate(block.parameters.data(), residuals,
+                              any_jacobian ? jacobian_blocks_.data() : nullptr)) {
+      if (error) *error = FailureMessage(block.term, terms_[block.term]->FailureCause());
+      return false;
+    }
+    double squared = 0;
+    for (int r = 0; r < rows; ++r) squared += residuals[r] * residuals[r];
+    if (!std::isfinite(squared)) {
+      if (error) *error = FailureMessage(block.term, "a residual is not finite");
+      return false;
+    }
+    double rho[3] = {squared, 1.0, 0.0};
+    if (block.loss) block.loss->Evaluate(squared, rho);
+    if (!std::isfinite(rho[0])) {
+      if (error) *error = FailureMessage(block.term, "its robust loss is not finite");
+      return false;
+    }
+    term_costs_[block.term] += 0.5 * rho[0];
+    if (!any_jacobian || squared == 0.0) continue;
+    // d/dx 1/2 rho(|r|^2) = rho' J^T r (J row-major, rows x size per parameter block).
+    const Eigen::Map<const Eigen::VectorXd> r(residuals, rows);
+    for (int p = 0; p < num_blocks; ++p) {
+      if (!jacobian_blocks_[p]) continue;
+      const int offset = offsets[__builtin_ctz(block.groups[p])] + block.indices[p];
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+          j(jacobian_blocks_[p], rows, sizes[p]);
+      gradient->segment(offset, sizes[p]).noalias() += rho[1] * (j.transpose() * r);
+    }
+  }
+  double total = 0;
+  for (double c : term_costs_) total += c;
+  *cost = total;
+  return true;
+}
+
+double FrameEnergy::Evaluate(unsigned groups, Eigen::VectorXd* gradient) {
+  double cost = 0;
+  std::string error;
+  if (!TryEvaluate(groups, &cost, gradient, &error)) throw Error(error);
+  return cost;
+}
+
+std::map<std::string, double> FrameEnergy::CostPerTerm() {
+  Evaluate(0, nullptr);
+  std::map<std::string, double> costs;
+  for (int t = 0; t < NumTerms(); ++t) costs[terms_[t]->name()] = term_costs_[t];
+  return costs;
 }
 
 }  // namespace deepcap

@@ -1,50 +1,75 @@
-// The parameters of one frame and the model evaluated at them, shared by all cost functors of
-// the frame. As a ceres::EvaluationCallback it re-evaluates the deformed, posed mesh, its
-// projections and the boundary vertex sets B_c at every new evaluation point, so the silhouette
-// term never works with boundaries frozen at the start.
-//   vertices_in_world = DeformationLayer(FK(dofs), A, T) + t
-// Parameter blocks (Ceres points at this object's storage): dofs (D), t (3), and per node k
-// A_k = node_euler[3k..3k+2] (Euler ZYX, rad) and T_k = node_translation[3k..3k+2] (mm).
+// The model of one frame evaluated at its parameters, shared by all cost functors of the frame.
+// As a ceres::EvaluationCallback it re-evaluates, at every new evaluation point, only what the
+// frame's terms need (ModelNeeds):
+//   surface:     vertices_in_world = world_from_model * DeformationLayer(FK(dofs), A, T) + t,
+//                with normals, landmarks through their nodes and the per-vertex skinning;
+//   boundaries:  the projections and boundary vertex sets B_c in every camera;
+//   contour pulls: the data-to-model assignment of the masks' contour pixels;
+//   pose derivatives: the node skinning transforms' derivatives w.r.t. the DOFs (refinement).
+// Without a graph only the landmarks (FK + t) are evaluated. The parameters live in a
+// FrameParameters owned by the state.
 #pragma once
 
 #include <ceres/evaluation_callback.h>
 
-#include <opencv2/core.hpp>
+#include <memory>
 #include <vector>
 
 #include "layers/deformation_layer.h"
-#include "losses/observations.h"
+#include "losses/contour_pulls.h"
+#include "losses/frame_parameters.h"
+#include "losses/silhouette_boundaries.h"
 #include "model/camera.h"
 #include "model/character.h"
 #include "model/embedded_graph.h"
-#include "render/rasterizer.h"
 
 namespace deepcap {
 
+struct ModelNeeds {
+  bool landmarks = false;         // landmarks_in_world
+  bool surface = false;           // vertices, normals, skinning (needs a graph)
+  bool boundaries = false;        // projections and B_c (implies surface)
+  bool contour_pulls = false;     // needs SetContours (implies boundaries)
+  bool pose_derivatives = false;  // node skinning derivatives when Jacobians are asked for
+
+  ModelNeeds& operator|=(const ModelNeeds& other) {
+    landmarks |= other.landmarks;
+    surface |= other.surface;
+    boundaries |= other.boundaries;
+    contour_pulls |= other.contour_pulls;
+    pose_derivatives |= other.pose_derivatives;
+    return *this;
+  }
+};
+
+struct FrameStateOptions {
+  BoundaryOptions boundary;
+  double data_to_model_radius_px = 30.0;  // contour pixels pull boundary vertices this close
+};
+
 class FrameState final : public ceres::EvaluationCallback {
  public:
-  // All references must outlive the state. `graph` may be null (pose-only frames).
-  FrameState(const Character& character, const EmbeddedGraph* graph, const Rig& rig);
+  // All references must outlive the state. `graph` may be null (pose-only frames). By default
+  // the state evaluates everything its graph allows (landmarks; with a graph the surface and
+  // the boundary sets); SetNeeds narrows that.
+  FrameState(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
+             const FrameStateOptions& options = {});
 
-  // Parameter storage. Ceres parameter blocks point into these: write values into them, never
-  // assign a vector of another size or move one in (that would move the storage).
-  Eigen::VectorXd dofs;
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  std::vector<double> node_euler;
-  std::vector<double> node_translation;
+  FrameParameters& parameters() { return parameters_; }
+  const FrameParameters& parameters() const { return parameters_; }
 
-  bool depth_aware_boundary = false;  // drop boundary vertices hidden by other surfaces
-  // Data-to-model silhouette term (the original's, not in the paper): each contour pixel of the
-  // mask pulls the closest boundary vertex within this radius (px); set `contours` first.
-  const std::vector<std::vector<Eigen::Vector2d>>* contours = nullptr;
-  double data_to_model_radius_px = 30.0;
-  double depth_tolerance_mm = 20.0;
-
-  // Joint refinement: also provide the derivatives of every node's skinning transform with
-  // respect to the DOFs listed in `derivative_dofs` (all DOFs when empty; the others get zero),
-  // evaluated whenever Ceres asks for Jacobians at a new point.
-  bool pose_derivatives = false;
-  std::vector<int> derivative_dofs;
+  void SetNeeds(const ModelNeeds& needs);
+  const ModelNeeds& needs() const { return needs_; }
+  // The masks' contour pixels per camera for the contour pulls (must outlive the state's use).
+  void SetContours(const std::vector<std::vector<Eigen::Vector2d>>* contours) {
+    contours_ = contours;
+  }
+  void SetWorldFromModel(const RigidTransformd& world_from_model) {
+    world_from_model_ = world_from_model;
+  }
+  const RigidTransformd& world_from_model() const { return world_from_model_; }
+  // The DOFs whose pose derivatives are computed (all when empty; the others get zero).
+  void SetDerivativeDofs(const std::vector<int>& dofs) { derivative_dofs_ = dofs; }
 
   // Re-evaluates the model at the current parameters.
   void Update();
@@ -56,16 +81,25 @@ class FrameState final : public ceres::EvaluationCallback {
   const Character& character() const { return character_; }
   const EmbeddedGraph* graph() const { return graph_; }
   const Rig& rig() const { return rig_; }
+  const FrameStateOptions& options() const { return options_; }
   int NumNodes() const { return graph_ ? graph_->NumNodes() : 0; }
+  int NumDofs() const { return parameters_.NumDofs(); }
 
   // Evaluated model (valid after Update()).
   const std::vector<Eigen::Vector3d>& vertices_in_world() const { return vertices_in_world_; }
   const std::vector<Eigen::Vector3d>& normals_in_world() const { return deformed_.normals; }
   const std::vector<Eigen::Vector3d>& landmarks_in_world() const { return landmarks_in_world_; }
-  const std::vector<Eigen::Vector2d>& projected(int camera) const { return projected_[camera]; }
-  bool IsBoundary(int camera, int vertex) const { return boundary_flags_[camera][vertex] != 0; }
-  const std::vector<int>& boundary(int camera) const { return boundary_[camera]; }
-  // Node skinning transform (R_sk,k, t_sk,k) of the current pose, t not included.
+  const std::vector<Eigen::Vector2d>& projected(int camera) const {
+    return boundaries_.projected(camera);
+  }
+  bool IsBoundary(int camera, int vertex) const { return boundaries_.IsBoundary(camera, vertex); }
+  const std::vector<int>& boundary(int camera) const { return boundaries_.boundary(camera); }
+  const ContourPull* Pull(int camera, int vertex) const {
+    return contours_ ? pulls_.Pull(camera, vertex) : nullptr;
+  }
+  bool has_contours() const { return contours_ != nullptr; }
+  // Node skinning transform (R_sk,k, t_sk,k) of the current pose in the world (world_from_model
+  // applied), t not included.
   const RigidTransformd& node_skinning(int k) const { return deformed_.node_skinning[k]; }
   // sum_k w_ik R_sk,k: the vertex's blended skinning rotation (its Jacobian factor).
   const Eigen::Matrix3d& vertex_skinning_rotation(int i) const { return vertex_skinning_[i]; }
@@ -75,49 +109,30 @@ class FrameState final : public ceres::EvaluationCallback {
   // node k's skinning transform with weight w, moves with the DOFs (after UpdatePoseDerivatives).
   void AddNodePointJacobian(int k, double w, const Eigen::Vector3d& y,
                             Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian) const;
-  // dR(A_k)/dA_k[c] for c = 0, 1, 2.
-  const Eigen::Matrix3d& node_rotation_derivative(int k, int c) const {
-    return node_rotation_derivative_[3 * k + c];
-  }
   int evaluations() const { return evaluations_; }
-
-  // Contour pixels pulling vertex i in camera c: their count, mean and the spread
-  // sum ||p - mean||^2 (so sum_p ||p - x||^2 = count ||x - mean||^2 + spread).
-  struct ContourPull {
-    int count = 0;
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    double spread = 0.0;
-  };
-  const ContourPull* Pull(int camera, int vertex) const;
 
  private:
   const Character& character_;
   const EmbeddedGraph* graph_;
   const Rig& rig_;
+  const FrameStateOptions options_;
+  FrameParameters parameters_;
+  ModelNeeds needs_;
+  RigidTransformd world_from_model_;
+  const std::vector<std::vector<Eigen::Vector2d>>* contours_ = nullptr;
+  std::vector<int> derivative_dofs_;
   std::unique_ptr<DeformationLayer> layer_;
   std::vector<RigidTransformd> world_from_joint_;
   DeformationOutput<double> deformed_;
-  std::vector<Eigen::Vector3d> vertices_in_world_;
-  std::vector<Eigen::Vector3d> landmarks_in_world_;
+  std::vector<Eigen::Vector3d> vertices_in_world_, landmarks_in_world_;
   std::vector<Eigen::Matrix3d> vertex_skinning_;
   std::vector<Eigen::Vector3d> vertex_skinning_t_;
-  std::vector<Eigen::Matrix3d> node_rotation_derivative_;
   // Per node, 12 x NumDofs: rows 0-8 dR_sk,k (column-major), rows 9-11 dt_sk,k.
   std::vector<Eigen::Matrix<double, 12, Eigen::Dynamic>> node_skinning_jacobian_;
   bool pose_derivatives_current_ = false;
-  std::vector<std::vector<Eigen::Vector2d>> projected_;
-  std::vector<std::vector<double>> vertex_depth_;
-  std::vector<std::vector<int>> boundary_;
-  std::vector<std::vector<unsigned char>> boundary_flags_;
-  std::vector<cv::Mat> coverage_;
-  std::vector<std::vector<ContourPull>> pulls_;  // [camera][vertex], when contours are set
-  void AssignContourPixels(int camera);
-  Rasterizer rasterizer_;
-  RasterBuffers buffers_;
+  SilhouetteBoundaries boundaries_;
+  ContourPulls pulls_;
   int evaluations_ = 0;
 };
-
-// dR/da, dR/db, dR/dc of R = Rz(c) Ry(b) Rx(a).
-void EulerZYXDerivatives(const double* euler, Eigen::Matrix3d derivatives[3]);
 
 }  // namespace deepcap

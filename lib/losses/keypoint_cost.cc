@@ -41,7 +41,7 @@ void KeypointCost::CopyDetections(const std::vector<std::vector<Eigen::Vector3d>
   sigma_.resize(num_cameras * num_landmarks);
   for (int c = 0; c < num_cameras; ++c) {
     if (static_cast<int>(keypoints[c].size()) != num_landmarks) {
-      throw Error("KeypointCost: camera " + cameras_[c].name + ": expected " +
+      throw Error("KeypointCost: camera " + rig_.cameras[c].name + ": expected " +
                   std::to_string(num_landmarks) + " keypoints, found " +
                   std::to_string(keypoints[c].size()));
     }
@@ -56,9 +56,11 @@ void KeypointCost::CopyDetections(const std::vector<std::vector<Eigen::Vector3d>
 }
 
 void KeypointCost::SetDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints) {
-  if (options_.translation != KeypointTranslation::kTranslationBlock)
-    throw Error("KeypointCost: new detections need the translation-block mode");
   CopyDetections(keypoints);
+  if (options_.translation == KeypointTranslation::kGlobalAlignment) {
+    alignment_.Reset(rig_, keypoints, NumLandmarks(), kMinKeypointConfidence);
+    UpdatePattern();
+  }
 }
 
 KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmarks, const Rig& rig,
@@ -66,7 +68,7 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
                            const KeypointCostOptions& options)
     : skeleton_(skeleton),
       landmarks_(landmarks),
-      cameras_(rig.cameras),
+      rig_(rig),
       options_(options),
       landmark_jacobian_(skeleton, landmarks) {
   const int num_cameras = NumCameras(), num_landmarks = NumLandmarks();
@@ -81,13 +83,22 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
   set_num_residuals(2 * num_cameras * num_landmarks);
   mutable_parameter_block_sizes()->push_back(skeleton.NumDofs());
   const bool block_mode = options.translation == KeypointTranslation::kTranslationBlock;
-  if (block_mode) {
-    mutable_parameter_block_sizes()->push_back(3);
-  } else {
-    alignment_ = GlobalAlignment::FromDetections(rig, observations.keypoints, num_landmarks,
-                                                 kMinKeypointConfidence);
-  }
+  if (block_mode) mutable_parameter_block_sizes()->push_back(3);
+  kept_entries_.reserve(landmark_jacobian_.entries().size());
+  kept_begin_.reserve(num_landmarks + 1);
+  moves_.resize(skeleton.NumDofs());
+  alignment_runs_.reserve(skeleton.NumDofs());
+  if (!block_mode)
+    alignment_.Reset(rig_, observations.keypoints, num_landmarks, kMinKeypointConfidence);
+  UpdatePattern();
+}
+
+void KeypointCost::UpdatePattern() {
+  const int num_landmarks = NumLandmarks();
+  const bool block_mode = options_.translation == KeypointTranslation::kTranslationBlock;
   const bool cancel_uniform = !block_mode && !alignment_.regularized();
+  kept_entries_.clear();
+  kept_begin_.clear();
   kept_begin_.push_back(0);
   for (int m = 0; m < num_landmarks; ++m) {
     for (int e = landmark_jacobian_.EntryBegin(m); e < landmark_jacobian_.EntryBegin(m + 1); ++e) {
@@ -96,19 +107,20 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
     }
     kept_begin_.push_back(static_cast<int>(kept_entries_.size()));
   }
+  alignment_runs_.clear();
   if (block_mode) return;
   // The DOFs that move a used landmark, as runs of consecutive DOFs; gaps of a few DOFs are
   // merged (their derivatives are exactly zero, and one longer vector loop is cheaper).
-  std::vector<bool> moves(skeleton.NumDofs(), false);
+  std::fill(moves_.begin(), moves_.end(), 0);
   for (int m = 0; m < num_landmarks; ++m) {
     if (!alignment_.Uses(m)) continue;
     for (int k = kept_begin_[m]; k < kept_begin_[m + 1]; ++k) {
-      moves[landmark_jacobian_.entries()[kept_entries_[k]].dof] = true;
+      moves_[landmark_jacobian_.entries()[kept_entries_[k]].dof] = 1;
     }
   }
   constexpr int kMaxMergedGap = 4;
-  for (int d = 0; d < skeleton.NumDofs(); ++d) {
-    if (!moves[d]) continue;
+  for (int d = 0; d < skeleton_.NumDofs(); ++d) {
+    if (!moves_[d]) continue;
     if (!alignment_runs_.empty()) {
       auto& [begin, size] = alignment_runs_.back();
       if (d - (begin + size) <= kMaxMergedGap) {
@@ -118,6 +130,10 @@ KeypointCost::KeypointCost(const Skeleton& skeleton, const LandmarkSet& landmark
     }
     alignment_runs_.push_back({d, 1});
   }
+}
+
+void KeypointCost::SetWorldFromModel(const RigidTransformd& world_from_model) {
+  options_.world_from_model = world_from_model;
 }
 
 void KeypointCost::SetLandmarkWeights(const std::vector<double>& lambda) {
@@ -182,7 +198,7 @@ bool KeypointCost::Evaluate(double const* const* parameters, double* residuals,
   if (any_jacobian) s.projection_jacobians.resize(num_cameras * num_landmarks);
 
   for (int c = 0; c < num_cameras; ++c) {
-    const Camera& camera = cameras_[c];
+    const Camera& camera = rig_.cameras[c];
     for (int m = 0; m < num_landmarks; ++m) {
       const int i = c * num_landmarks + m;
       double* r = residuals + 2 * i;

@@ -48,7 +48,7 @@ class KeypointCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
-  int NumCameras() const { return static_cast<int>(cameras_.size()); }
+  int NumCameras() const { return rig_.Size(); }
   int NumLandmarks() const { return static_cast<int>(landmarks_.landmarks.size()); }
   const KeypointCostOptions& options() const { return options_; }
   const GlobalAlignment& alignment() const { return alignment_; }
@@ -57,9 +57,12 @@ class KeypointCost final : public ceres::CostFunction {
   // solves or evaluations, never while Ceres evaluates the cost.
   void SetLandmarkWeights(const std::vector<double>& lambda);
   const std::vector<double>& landmark_weights() const { return lambda_; }
-  // New detections (same cameras and landmarks), e.g. the next frame's, for a reused problem.
-  // Translation-block mode only (the global alignment was computed from the first detections).
+  // New detections (same cameras and landmarks), e.g. the next frame's or training sample's, for
+  // a reused problem; with kGlobalAlignment the alignment is recomputed from them. Like the
+  // landmark weights, change them between evaluations only. No allocation once warm.
   void SetDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints);
+  // A new world_from_model (e.g. R_c'^T of another sample's input camera).
+  void SetWorldFromModel(const RigidTransformd& world_from_model);
 
   // P_m (world mm) for the parameters Evaluate takes; the translation used goes to *translation.
   void LandmarksInWorld(double const* const* parameters, std::vector<Eigen::Vector3d>* landmarks,
@@ -67,11 +70,12 @@ class KeypointCost final : public ceres::CostFunction {
 
  private:
   void UpdateScales();
+  void UpdatePattern();  // kept_entries_ and alignment_runs_ for the current alignment
   void CopyDetections(const std::vector<std::vector<Eigen::Vector3d>>& keypoints);
 
   const Skeleton& skeleton_;
   LandmarkSet landmarks_;
-  std::vector<Camera> cameras_;
+  Rig rig_;
   KeypointCostOptions options_;
   std::vector<Eigen::Vector2d> detections_;  // [c M + m]
   std::vector<double> sigma_;                // [c M + m], effective confidence
@@ -87,6 +91,7 @@ class KeypointCost final : public ceres::CostFunction {
   std::vector<int> kept_begin_;
   // kGlobalAlignment: (first DOF, count) runs covering the DOFs that move a used landmark.
   std::vector<std::pair<int, int>> alignment_runs_;
+  std::vector<char> moves_;  // scratch of UpdatePattern: DOF moves a used landmark
 };
 
 }  // namespace deepcap

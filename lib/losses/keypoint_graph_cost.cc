@@ -14,7 +14,12 @@ struct KeypointGraphResidual {
   int landmark;
   int node;
   Eigen::Vector3d rest_landmark;
-  double sqrt_weight;
+  double weight;
+  const double* lambda;
+
+  double Scale(double confidence) const {
+    return std::sqrt(weight * *lambda * EffectiveConfidence(confidence));
+  }
 
   template <typename T>
   bool operator()(const T* euler, const T* translation, T* residuals) const {
@@ -24,10 +29,11 @@ struct KeypointGraphResidual {
         EulerZYXToRotationMatrix(euler) * (rest_landmark - g).cast<T>() + g.cast<T>() + t;
     const RigidTransformd& skinning = state->node_skinning(node);
     const Vector3<T> m =
-        skinning.rotation.cast<T>() * y + (skinning.translation + state->translation).cast<T>();
+        skinning.rotation.cast<T>() * y +
+        (skinning.translation + state->parameters().translation()).cast<T>();
     for (int c = 0; c < state->rig().Size(); ++c) {
       const Eigen::Vector3d& p = observations->keypoints[c][landmark];
-      const double s = sqrt_weight * std::sqrt(EffectiveConfidence(p[2]));
+      const double s = Scale(p[2]);
       if (s == 0.0) {
         residuals[2 * c] = residuals[2 * c + 1] = T(0);
         continue;
@@ -45,7 +51,7 @@ class KeypointGraphPoseCost final : public ceres::CostFunction {
  public:
   explicit KeypointGraphPoseCost(const KeypointGraphResidual& r) : r_(r) {
     set_num_residuals(2 * r.state->rig().Size());
-    *mutable_parameter_block_sizes() = {3, 3, static_cast<int>(r.state->dofs.size()), 3};
+    *mutable_parameter_block_sizes() = {3, 3, r.state->NumDofs(), 3};
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -58,11 +64,11 @@ class KeypointGraphPoseCost final : public ceres::CostFunction {
     const RigidTransformd& skinning = state.node_skinning(r_.node);
     const Eigen::Vector3d m = skinning.rotation * y + skinning.translation +
                               Eigen::Map<const Eigen::Vector3d>(parameters[3]);
-    const int num_dofs = static_cast<int>(state.dofs.size()), rows = num_residuals();
+    const int num_dofs = state.NumDofs(), rows = num_residuals();
     Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dm = Eigen::MatrixXd::Zero(rows, 3);
     for (int c = 0; c < state.rig().Size(); ++c) {
       const Eigen::Vector3d& p = r_.observations->keypoints[c][r_.landmark];
-      const double s = r_.sqrt_weight * std::sqrt(EffectiveConfidence(p[2]));
+      const double s = r_.Scale(p[2]);
       residuals[2 * c] = residuals[2 * c + 1] = 0.0;
       if (s == 0.0) continue;
       const Camera& camera = state.rig().cameras[c];
@@ -98,7 +104,7 @@ class KeypointGraphPoseCost final : public ceres::CostFunction {
 std::unique_ptr<ceres::CostFunction> MakeKeypointGraphCost(const FrameState& state,
                                                            const FrameObservations& observations,
                                                            int landmark, double weight,
-                                                           double lambda, bool with_pose) {
+                                                           const double* lambda, bool with_pose) {
   const EmbeddedGraph* graph = state.graph();
   if (!graph) throw Error("keypoint graph cost: needs an embedded graph");
   if (landmark < 0 || landmark >= static_cast<int>(graph->landmark_node.size()))
@@ -111,7 +117,8 @@ std::unique_ptr<ceres::CostFunction> MakeKeypointGraphCost(const FrameState& sta
   residual.landmark = landmark;
   residual.node = graph->landmark_node[landmark];
   residual.rest_landmark = LandmarkRestPositions(state.character())[landmark];
-  residual.sqrt_weight = std::sqrt(weight * lambda);
+  residual.weight = weight;
+  residual.lambda = lambda;
   if (with_pose) return std::make_unique<KeypointGraphPoseCost>(residual);
   return std::make_unique<ceres::AutoDiffCostFunction<KeypointGraphResidual, ceres::DYNAMIC, 3, 3>>(
       new KeypointGraphResidual(residual), 2 * state.rig().Size());

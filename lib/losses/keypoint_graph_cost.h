@@ -3,10 +3,11 @@
 //   M = S_g (R(A_g)(L^ - G_g) + G_g + T_g) + s_g + t,
 // projected into every camera: residuals sqrt(weight * lambda_m * sigma_cm) (pi_c(M) - p_cm),
 // 2 per camera, zero for missing detections (sigma < 0.4). (S_g, s_g) is the node's skinning
-// transform at the FrameState's pose (fixed in the deformation stage).
+// transform at the FrameState's pose (fixed in the deformation stage), world_from_model
+// included. lambda_m is read through its pointer at every evaluation (so it can change in place).
 // Parameter blocks: A_g, T_g (3 each). Autodiff (fixed-size blocks, 2C residuals).
 // With `with_pose` (the joint refinement): blocks A_g, T_g, the DOFs, t; analytic Jacobians, the
-// DOF one from the FrameState's node skinning derivatives (FrameState::pose_derivatives), so the
+// DOF one from the FrameState's node skinning derivatives (ModelNeeds::pose_derivatives), so the
 // DOF block must be the state's own storage, as in a FrameEnergy; t is read from its block.
 #pragma once
 
@@ -15,15 +16,16 @@
 #include <memory>
 
 #include "losses/frame_state.h"
+#include "losses/observations.h"
 
 namespace deepcap {
 
 // A new cost function for landmark `landmark`; the caller owns it (or hands it to a Problem).
-// `lambda` is the landmark's hierarchical weight.
+// `lambda` points at the landmark's hierarchical weight (it must outlive the cost).
 std::unique_ptr<ceres::CostFunction> MakeKeypointGraphCost(const FrameState& state,
                                                            const FrameObservations& observations,
                                                            int landmark, double weight,
-                                                           double lambda = 1.0,
+                                                           const double* lambda,
                                                            bool with_pose = false);
 
 }  // namespace deepcap

@@ -1,13 +1,15 @@
-// What a frame's losses compare the model with: per camera, 2D detections of the character's
-// landmarks (in the order of Character::landmarks) and, for the silhouette, a distance field of
-// the foreground mask.
+// What a frame's (or a training sample's) losses compare the model with: per camera, 2D
+// detections of the character's landmarks (in the order of Character::landmarks), the distance
+// field of the foreground mask and its contour pixels, and the frame the model is posed in.
 #pragma once
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/rigid_transform.h"
 #include "model/camera.h"
 #include "render/distance_transform.h"
+#include "render/mask_contour.h"
 
 namespace deepcap {
 
@@ -19,13 +21,23 @@ struct FrameObservations {
   std::vector<std::vector<Eigen::Vector3d>> keypoints;
   // One per camera when silhouettes are used (empty otherwise).
   std::vector<DistanceField> distance_fields;
-  // Per camera, the mask's contour pixels (foreground pixels with a background 4-neighbour), for
-  // the data-to-model silhouette term; empty when that term is off.
+  // Per camera, the mask's contour pixels (MaskContourPixels), for the data-to-model silhouette
+  // term; empty when that term is off.
   std::vector<std::vector<Eigen::Vector2d>> contours;
+  // The model is posed as world_from_model * (posed model) + t: identity in MVBL; in training
+  // R_c'^T of the sample's input camera c' (PoseNet's root rotation is relative to c', Eq. 3).
+  RigidTransformd world_from_model;
+  // Which frame and input camera these are, for error messages (-1: not known / none).
+  int frame = -1;
+  int input_camera = -1;
 };
 
-// Foreground pixels of `mask` (CV_8U, non-zero = foreground) with a background 4-neighbour.
-std::vector<Eigen::Vector2d> MaskContourPixels(const cv::Mat& mask);
+// world_from_model for a root rotation relative to `camera` (R_c'^T, no translation).
+inline RigidTransformd ModelFrameOfCamera(const Camera& camera) {
+  RigidTransformd world_from_model;
+  world_from_model.rotation = camera.cam_from_world.rotation.transpose();
+  return world_from_model;
+}
 
 // The confidence the losses use: 0 below kMinKeypointConfidence.
 inline double EffectiveConfidence(double confidence) {

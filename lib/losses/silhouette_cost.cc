@@ -6,6 +6,26 @@
 #include "core/rotation.h"
 
 namespace deepcap {
+namespace {
+
+// Per-thread Jacobian scratch, so that Evaluate does not allocate once its thread is warm.
+struct Scratch {
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dv, dr_dy;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> dv_ddofs;
+};
+
+Scratch& GetScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+// Resizes without reallocating when the size is unchanged (the common case).
+template <typename Matrix>
+void Fit(Matrix* m, int rows, int cols) {
+  if (m->rows() != rows || m->cols() != cols) m->resize(rows, cols);
+}
+
+}  // namespace
 
 SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations& observations,
                                int vertex, double weight, double data_to_model_weight, int rows,
@@ -15,7 +35,7 @@ SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations&
       vertex_(vertex),
       sqrt_weight_(std::sqrt(weight)),
       sqrt_data_to_model_weight_(std::sqrt(data_to_model_weight)),
-      stride_(state.contours ? 4 : 1),
+      stride_(state.has_contours() ? 4 : 1),
       compact_(rows > 0),
       with_pose_(with_pose) {
   const EmbeddedGraph* graph = state.graph();
@@ -28,7 +48,7 @@ SilhouetteCost::SilhouetteCost(const FrameState& state, const FrameObservations&
     mutable_parameter_block_sizes()->push_back(3);  // T_k
   }
   if (with_pose) {
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(state.dofs.size()));
+    mutable_parameter_block_sizes()->push_back(state.NumDofs());
     mutable_parameter_block_sizes()->push_back(3);  // t
   }
 }
@@ -76,9 +96,13 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   Eigen::Vector3d v = skinning * y + state_.vertex_skinning_translation(vertex_);
   const int pose_block = 2 * count, translation_block = 2 * count + 1;
   if (with_pose_)  // t from its parameter block (the state's is folded into the skinning's)
-    v += Eigen::Map<const Eigen::Vector3d>(parameters[translation_block]) - state_.translation;
+    v += Eigen::Map<const Eigen::Vector3d>(parameters[translation_block]) -
+         state_.parameters().translation();
 
-  Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dv = Eigen::MatrixXd::Zero(rows, 3);
+  Scratch& scratch = GetScratch();
+  auto& dr_dv = scratch.dr_dv;
+  Fit(&dr_dv, rows, 3);
+  dr_dv.setZero();
   // Places residual r with row Jacobian d (w.r.t. v): at `row` in the full layout, else in the
   // next compact row, the last one collecting the root-sum-square of the overflow.
   int next = 0;
@@ -109,8 +133,8 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
       const double r = scale * field.ValueAndGradient(pixel, &gradient);
       emit(stride_ * c, r, scale * gradient.transpose() * dpixel_dv);
     }
-    if (const FrameState::ContourPull* pull = state_.Pull(c, vertex_)) {
-      const double s = sqrt_data_to_model_weight_ / state_.data_to_model_radius_px;
+    if (const ContourPull* pull = state_.Pull(c, vertex_)) {
+      const double s = sqrt_data_to_model_weight_ / state_.options().data_to_model_radius_px;
       const double sn = s * std::sqrt(static_cast<double>(pull->count));
       emit(stride_ * c + 1, sn * (pixel.x() - pull->mean.x()), sn * dpixel_dv.row(0));
       emit(stride_ * c + 2, sn * (pixel.y() - pull->mean.y()), sn * dpixel_dv.row(1));
@@ -123,7 +147,9 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
     dr_dv.row(rows - 1) = overflow_gradient / root;
   }
   if (!jacobians) return true;
-  const Eigen::Matrix<double, Eigen::Dynamic, 3> dr_dy = dr_dv * skinning;
+  auto& dr_dy = scratch.dr_dy;
+  Fit(&dr_dy, rows, 3);
+  dr_dy.noalias() = dr_dv * skinning;
   Eigen::Matrix3d derivatives[3];
   for (int e = 0; e < count; ++e) {
     const int k = graph.vertex_node[begin + e];
@@ -134,7 +160,8 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
       Eigen::Matrix3d dy_da;
       for (int a = 0; a < 3; ++a) dy_da.col(a) = w * (derivatives[a] * local);
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e], rows,
-                                                                            3) = dr_dy * dy_da;
+                                                                            3)
+          .noalias() = dr_dy * dy_da;
     }
     if (jacobians[2 * e + 1]) {
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[2 * e + 1],
@@ -147,13 +174,16 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
   }
   if (with_pose_ && jacobians[pose_block]) {
     // v = sum_k w_k (R_sk,k y + t_sk,k) + t, so dv/d dofs = sum_k w_k (dR_sk,k y + dt_sk,k).
-    const int num_dofs = static_cast<int>(state_.dofs.size());
-    Eigen::Matrix<double, 3, Eigen::Dynamic> dv_ddofs = Eigen::MatrixXd::Zero(3, num_dofs);
+    const int num_dofs = state_.NumDofs();
+    auto& dv_ddofs = scratch.dv_ddofs;
+    Fit(&dv_ddofs, 3, num_dofs);
+    dv_ddofs.setZero();
     for (int e = 0; e < count; ++e)
       state_.AddNodePointJacobian(graph.vertex_node[begin + e], graph.vertex_weight[begin + e], y,
                                   &dv_ddofs);
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        jacobians[pose_block], rows, num_dofs) = dr_dv * dv_ddofs;
+        jacobians[pose_block], rows, num_dofs)
+        .noalias() = dr_dv * dv_ddofs;
   }
   return true;
 }

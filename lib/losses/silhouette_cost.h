@@ -6,7 +6,7 @@
 // inside the foreground whose 2D normal disagrees with the image's outward normal. A flipped
 // pull is not the gradient of any cost, which a trust-region solver needs, so such vertices get
 // rho = 0 (no pull) and all others rho = 1.
-// With the data-to-model option (FrameState::contours set), each camera has 3 more residuals:
+// With the data-to-model option (FrameState::SetContours), each camera has 3 more residuals:
 // the contour pixels p assigned to this vertex pull it with sum_p ||pi(V) - p||^2 / R^2
 // (R = 30 px), written exactly as sqrt(n) (pi(V) - mean) / R and a constant sqrt(spread) / R,
 // scaled by sqrt(data_to_model_weight). Residuals are camera-major: [c * stride + j].
@@ -17,7 +17,7 @@
 // Gauss-Newton curvature of the overflow row is a rank-one summary.
 // Parameter blocks: A_k, T_k (3 each) for every node k of the vertex, in the graph's order;
 // with `with_pose` (the joint refinement) also the DOFs and t, last. The DOF Jacobian uses the
-// FrameState's node skinning derivatives (FrameState::pose_derivatives), so the DOF block must
+// FrameState's node skinning derivatives (ModelNeeds::pose_derivatives), so the DOF block must
 // be the state's own storage, as in a FrameEnergy; t is read from its block.
 // The pose and the boundary sets come from the FrameState (the pose is fixed in the deformation
 // stage); the vertex itself is recomputed from the A_k, T_k passed in, so the cost is exact for
@@ -27,6 +27,7 @@
 #include <ceres/cost_function.h>
 
 #include "losses/frame_state.h"
+#include "losses/observations.h"
 
 namespace deepcap {
 

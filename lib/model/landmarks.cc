@@ -14,4 +14,15 @@ int LandmarkSet::Find(const std::string& name) const {
   return -1;
 }
 
+std::vector<std::pair<int, int>> LeftRightPairs(const LandmarkSet& set) {
+  std::vector<std::pair<int, int>> pairs;
+  for (int m = 0; m < set.Size(); ++m) {
+    const std::string& name = set.landmarks[m].name;
+    if (name.rfind("l_", 0) != 0) continue;
+    const int right = set.Find("r_" + name.substr(2));
+    if (right >= 0) pairs.emplace_back(m, right);
+  }
+  return pairs;
+}
+
 }  // namespace deepcap

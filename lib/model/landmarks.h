@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/rigid_transform.h"
@@ -30,6 +31,10 @@ struct LandmarkSet {
   int Size() const { return static_cast<int>(landmarks.size()); }
   int Find(const std::string& name) const;
 };
+
+// The left/right pairs a detector may confuse: (index of "l_X", index of "r_X") for every "l_X"
+// with an "r_X", in the order of the left landmarks.
+std::vector<std::pair<int, int>> LeftRightPairs(const LandmarkSet& set);
 
 // Landmark position from the posed joints.
 template <typename T>

@@ -1,6 +1,8 @@
 #include "render/boundary_vertices.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/error.h"
 
@@ -46,6 +48,49 @@ void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const c
     }
     if (uncovered) boundary->push_back(i);
   }
+}
+
+void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
+                          const CoverageBox& coverage, std::vector<int>* boundary) {
+  const size_t first = boundary->size();
+  const cv::Rect& box = coverage.box();
+  if (box.empty()) return;  // then no drawable vertex, so none in the image
+  const int width = coverage.width(), height = coverage.height();
+  const int num = static_cast<int>(projected.size());
+  boundary->resize(first + num);
+  int* out = boundary->data() + first;
+  int count = 0;
+  const uchar* framed = coverage.framed();
+  const size_t stride = coverage.stride();
+  // Bytes are 0 or 255; the window's three columns are the first three bytes of a 4-byte read.
+  const uchar window_bytes[4] = {255, 255, 255, 0};
+  uint32_t window_mask;
+  std::memcpy(&window_mask, window_bytes, 4);
+  for (int i = 0; i < num; ++i) {
+    // floor(p + 0.5) inside the image, as WindowAround: for t >= 0 truncation is the floor, and
+    // floor(t) < n exactly when t < n.
+    const double tx = projected[i][0] + 0.5, ty = projected[i][1] + 0.5;
+    if (!(tx >= 0 && tx < width && ty >= 0 && ty < height)) continue;
+    // The window's top-left pixel (x - 1, y - 1) is framed pixel (x - box.x, y - box.y): inside
+    // the framed buffer, as the box holds every vertex inside the image with a 2-pixel margin.
+    const uchar* top = framed + static_cast<size_t>(static_cast<int>(ty) - box.y) * stride +
+                       static_cast<size_t>(static_cast<int>(tx) - box.x);
+    uint32_t r0, r1, r2;
+    std::memcpy(&r0, top, 4);
+    std::memcpy(&r1, top + stride, 4);
+    std::memcpy(&r2, top + 2 * stride, 4);
+    out[count] = i;
+    count += (r0 & r1 & r2 & window_mask) != window_mask;
+  }
+  boundary->resize(first + count);
+}
+
+void ComputeBoundaryVertices(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
+                             const std::vector<Eigen::Vector2d>& projected, CoverageBox* scratch,
+                             std::vector<int>* boundary) {
+  scratch->Render(camera, faces, projected);
+  boundary->clear();
+  FindBoundaryVertices(projected, *scratch, boundary);
 }
 
 void FindVisibleBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,

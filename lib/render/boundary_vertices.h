@@ -8,6 +8,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "model/camera.h"
+#include "render/rasterizer.h"
+
 namespace deepcap {
 
 // Appends to `boundary` the indices of boundary vertices given their projections and the mesh's
@@ -16,6 +19,22 @@ namespace deepcap {
 // vertices along the border.
 void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const cv::Mat& coverage,
                           std::vector<int>* boundary);
+
+// The same vertices, appended in the same (increasing) order, from a CoverageBox's coverage: as
+// FindBoundaryVertices on the full image that CoverageBox::CopyTo gives, but it reads only the box
+// (the frame stands for the pixels outside the image) and does not branch on the window.
+void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
+                          const CoverageBox& coverage, std::vector<int>* boundary);
+
+// The boundary vertex set B_c of a mesh in one camera, fast: CoverageBox::Render, then the
+// FindBoundaryVertices above. `boundary` is replaced (not appended to) by exactly the vertices
+// that RenderCoverage followed by FindBoundaryVertices give; `scratch` keeps the box's coverage
+// (scratch->coverage(), scratch->box()) until its next use. Keep one scratch per thread; it may
+// serve every camera in turn. No heap allocation once `scratch` and `boundary` have been sized
+// by a first call with as large a box and as many vertices.
+void ComputeBoundaryVertices(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
+                             const std::vector<Eigen::Vector2d>& projected, CoverageBox* scratch,
+                             std::vector<int>* boundary);
 
 // Depth-aware: also requires camera depth of the vertex within `depth_tolerance_mm` of `depth`
 // (CV_32F) at one of the window's covered pixels.

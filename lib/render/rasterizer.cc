@@ -6,6 +6,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace deepcap {
 namespace {
 
@@ -200,6 +204,71 @@ inline void FillSpan(uchar* row, int x0, int x1) {
   }
 }
 
+
+// CoverageBox's small triangles: vertex extents below 64 px and at most 16 pixel centres per row.
+// In coordinates relative to the triangle's first pixel centre every edge function value over its
+// rows (and a 16-pixel block, and one row past the last) stays below 2^30, so int32 is exact.
+constexpr int32_t kNotDrawable = std::numeric_limits<int32_t>::min();
+constexpr int32_t kSmallExtent = 1 << 14;  // 64 px in 1/256 px
+constexpr int kMaxBlock = 16;
+
+// ORs 255 into the pixels of `rows` rows of `width` pixels (4, 8 or 16) whose biased edge values
+// E_k - bias_k are all >= 0; e[k] is E_k - bias_k at the block's first pixel, stepping by sx[k]
+// along the row and sy[k] down. Pixels past the triangle's box fail the test (the triangle lies
+// within its vertices' box), but the block may extend past the image (into CoverageBox's padding).
+template <int kWidth>
+void FillBlockRows(uchar* row, size_t stride, int rows, const int32_t e[3], const int32_t sx[3],
+                   const int32_t sy[3]) {
+#if defined(__SSE2__)
+  constexpr int kQuarters = kWidth / 4;
+  __m128i v[3][kQuarters], down[3];
+  for (int k = 0; k < 3; ++k) {
+    const int32_t s = sx[k];
+    v[k][0] = _mm_set_epi32(e[k] + 3 * s, e[k] + 2 * s, e[k] + s, e[k]);
+    for (int q = 1; q < kQuarters; ++q) v[k][q] = _mm_add_epi32(v[k][q - 1], _mm_set1_epi32(4 * s));
+    down[k] = _mm_set1_epi32(sy[k]);
+  }
+  const __m128i minus_one = _mm_set1_epi32(-1);
+  for (int r = 0; r < rows; ++r, row += stride) {
+    // The sign bit of the OR is set when some edge value is negative; packing saturates, so the
+    // signs survive the narrowing to bytes.
+    __m128i m[kQuarters];
+    for (int q = 0; q < kQuarters; ++q)
+      m[q] = _mm_or_si128(_mm_or_si128(v[0][q], v[1][q]), v[2][q]);
+    if constexpr (kWidth == 4) {
+      const __m128i w = _mm_packs_epi32(m[0], m[0]);
+      const __m128i inside = _mm_cmpgt_epi8(_mm_packs_epi16(w, w), minus_one);
+      uint32_t old;
+      std::memcpy(&old, row, 4);
+      old |= static_cast<uint32_t>(_mm_cvtsi128_si32(inside));
+      std::memcpy(row, &old, 4);
+    } else if constexpr (kWidth == 8) {
+      const __m128i w = _mm_packs_epi32(m[0], m[1]);
+      const __m128i inside = _mm_cmpgt_epi8(_mm_packs_epi16(w, w), minus_one);
+      __m128i* p = reinterpret_cast<__m128i*>(row);
+      _mm_storel_epi64(p, _mm_or_si128(_mm_loadl_epi64(p), inside));
+    } else {
+      const __m128i w = _mm_packs_epi16(_mm_packs_epi32(m[0], m[1]), _mm_packs_epi32(m[2], m[3]));
+      const __m128i inside = _mm_cmpgt_epi8(w, minus_one);
+      __m128i* p = reinterpret_cast<__m128i*>(row);
+      _mm_storeu_si128(p, _mm_or_si128(_mm_loadu_si128(p), inside));
+    }
+    for (int k = 0; k < 3; ++k)
+      for (int q = 0; q < kQuarters; ++q) v[k][q] = _mm_add_epi32(v[k][q], down[k]);
+  }
+#else
+  int32_t start[3] = {e[0], e[1], e[2]};
+  for (int r = 0; r < rows; ++r, row += stride) {
+    int32_t v[3] = {start[0], start[1], start[2]};
+    for (int x = 0; x < kWidth; ++x) {
+      if ((v[0] | v[1] | v[2]) >= 0) row[x] = 255;
+      for (int k = 0; k < 3; ++k) v[k] += sx[k];
+    }
+    for (int k = 0; k < 3; ++k) start[k] += sy[k];
+  }
+#endif
+}
+
 cv::Vec3f SampleBilinear(const cv::Mat& image, double col, double row) {
   col = std::clamp(col, 0.0, image.cols - 1.0);
   row = std::clamp(row, 0.0, image.rows - 1.0);
@@ -247,6 +316,124 @@ void Rasterizer::RenderCoverage(const Camera& camera, const std::vector<Eigen::V
       continue;
     ScanTriangle(t, [&](int y, int x0, int x1) { FillSpan(data + y * stride, x0, x1); });
   }
+}
+
+void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
+                         const std::vector<Eigen::Vector2d>& projected) {
+  const int width = width_ = camera.width, height = height_ = camera.height;
+  // Snap once per vertex (RenderCoverage snaps per face corner, to the same values) and take the
+  // box of the drawable vertices: every pixel a triangle covers and every vertex inside the image
+  // is one of them.
+  const size_t n = projected.size();
+  snapped_.resize(2 * n);
+  double min_x = kMaxPixelCoordinate, max_x = -kMaxPixelCoordinate;
+  double min_y = kMaxPixelCoordinate, max_y = -kMaxPixelCoordinate;
+  for (size_t i = 0; i < n; ++i) {
+    const double x = projected[i][0], y = projected[i][1];
+    if (std::abs(x) < kMaxPixelCoordinate && std::abs(y) < kMaxPixelCoordinate) {  // NaN fails
+      snapped_[2 * i] = static_cast<int32_t>(RoundToInt64(x * kSubpixel));
+      snapped_[2 * i + 1] = static_cast<int32_t>(RoundToInt64(y * kSubpixel));
+      min_x = std::min(min_x, x);
+      max_x = std::max(max_x, x);
+      min_y = std::min(min_y, y);
+      max_y = std::max(max_y, y);
+    } else {
+      snapped_[2 * i] = snapped_[2 * i + 1] = kNotDrawable;
+    }
+  }
+  box_ = cv::Rect();
+  if (min_x <= max_x) {
+    const int x0 = std::max(0, static_cast<int>(std::floor(min_x)) - 2);
+    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(max_x)) + 2);
+    const int y0 = std::max(0, static_cast<int>(std::floor(min_y)) - 2);
+    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(max_y)) + 2);
+    if (x0 <= x1 && y0 <= y1) box_ = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  }
+  // The buffer: the box, a one-pixel frame of 255 and, on the right, room for a block's overhang.
+  const size_t framed_width = static_cast<size_t>(box_.width) + 2;
+  const size_t framed_height = static_cast<size_t>(box_.height) + 2;
+  stride_ = framed_width + kMaxBlock;
+  buffer_.resize(stride_ * framed_height);
+  std::memset(buffer_.data(), 0, buffer_.size());
+  uchar* data = buffer_.data();
+  std::memset(data, 255, framed_width);
+  std::memset(data + (framed_height - 1) * stride_, 255, framed_width);
+  for (size_t r = 1; r + 1 < framed_height; ++r) {
+    data[r * stride_] = 255;
+    data[r * stride_ + framed_width - 1] = 255;
+  }
+  if (box_.empty()) return;
+
+  // Image pixel (x, y) is data[(y - box.y + 1) * stride + x - box.x + 1].
+  const size_t stride = stride_;
+  auto at = [&](int x, int y) {
+    return data + static_cast<size_t>(y - box_.y + 1) * stride + static_cast<size_t>(x - box_.x + 1);
+  };
+  const int32_t* snapped = snapped_.data();
+  Triangle t;
+  for (const Eigen::Vector3i& f : faces) {
+    int32_t vx[3] = {snapped[2 * f[0]], snapped[2 * f[1]], snapped[2 * f[2]]};
+    if ((vx[0] == kNotDrawable) | (vx[1] == kNotDrawable) | (vx[2] == kNotDrawable)) continue;
+    int32_t vy[3] = {snapped[2 * f[0] + 1], snapped[2 * f[1] + 1], snapped[2 * f[2] + 1]};
+    const int32_t min_sx = std::min({vx[0], vx[1], vx[2]}), max_sx = std::max({vx[0], vx[1], vx[2]});
+    const int32_t min_sy = std::min({vy[0], vy[1], vy[2]}), max_sy = std::max({vy[0], vy[1], vy[2]});
+    if (max_sx < 0 || max_sy < 0) continue;  // left of or above the image
+    // Pixel centres of the vertices' box (ceil and floor of a division by 256), clipped; the
+    // shifts only see non-negative values.
+    const int x_begin = (std::max(min_sx, 0) + 255) >> 8, x_end = std::min(width, (max_sx >> 8) + 1);
+    const int y_begin = (std::max(min_sy, 0) + 255) >> 8, y_end = std::min(height, (max_sy >> 8) + 1);
+    if (x_begin >= x_end || y_begin >= y_end) continue;
+    if (max_sx - min_sx >= kSmallExtent || max_sy - min_sy >= kSmallExtent ||
+        x_end - x_begin > kMaxBlock) {
+      // Large: the scan-line walker of RenderCoverage (64-bit, exact).
+      if (!SetUpTriangle(projected[f[0]], projected[f[1]], projected[f[2]], width, height, &t))
+        continue;
+      ScanTriangle(t, [&](int y, int x0, int x1) { FillSpan(at(x0, y), 0, x1 - x0); });
+      continue;
+    }
+    const int32_t area2 = (vx[1] - vx[0]) * (vy[2] - vy[0]) - (vy[1] - vy[0]) * (vx[2] - vx[0]);
+    if (area2 == 0) continue;
+    if (area2 < 0) {
+      std::swap(vx[1], vx[2]);
+      std::swap(vy[1], vy[2]);
+    }
+    const int32_t origin_x = x_begin * 256, origin_y = y_begin * 256;
+    for (int k = 0; k < 3; ++k) {
+      vx[k] -= origin_x;
+      vy[k] -= origin_y;
+    }
+    // E_k as in SetUpTriangle, relative to the first pixel centre, minus the top-left bias.
+    int32_t e[3], sx[3], sy[3];
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const int32_t dx = vx[b] - vx[a], dy = vy[b] - vy[a];
+      const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+      e[k] = dy * vx[a] - dx * vy[a] - (top_left ? 0 : 1);
+      sx[k] = -dy * 256;
+      sy[k] = dx * 256;
+    }
+    uchar* row = at(x_begin, y_begin);
+    const int rows = y_end - y_begin, columns = x_end - x_begin;
+    if (columns <= 4) {
+      FillBlockRows<4>(row, stride, rows, e, sx, sy);
+    } else if (columns <= 8) {
+      FillBlockRows<8>(row, stride, rows, e, sx, sy);
+    } else {
+      FillBlockRows<16>(row, stride, rows, e, sx, sy);
+    }
+  }
+}
+
+cv::Mat CoverageBox::coverage() const {
+  if (box_.empty()) return cv::Mat();
+  return cv::Mat(box_.height, box_.width, CV_8U, const_cast<uchar*>(buffer_.data()) + stride_ + 1,
+                 stride_);
+}
+
+void CoverageBox::CopyTo(cv::Mat* full) const {
+  full->create(height_, width_, CV_8U);
+  full->setTo(0);
+  if (!box_.empty()) coverage().copyTo((*full)(box_));
 }
 
 void Rasterizer::Render(const Camera& camera, const Mesh& mesh,

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -75,6 +76,43 @@ class Rasterizer {
   std::vector<double> depth_;
   std::vector<Eigen::Vector3d> vertices_in_camera_;
   std::vector<Eigen::Vector3d> normals_in_camera_;
+};
+
+// RenderCoverage restricted to the box of the projected vertices: the silhouette term's hot path
+// (ComputeBoundaryVertices in boundary_vertices.h). The covered pixels are exactly those of
+// RenderCoverage (the same snapped vertices and the same exact integer test per pixel centre,
+// evaluated for small triangles in blocks of 4, 8 or 16 pixels with SSE2), but only the box is
+// cleared and kept: the bounding box of the finite projections, grown by 2 pixels and clipped to
+// the image. Every image pixel outside the box is uncovered. The buffer has a one-pixel frame
+// around the box that holds 255: where the box touches the image border the frame stands for the
+// pixels outside the image, which the boundary window ignores. Buffers are reused (no heap
+// allocation once sized for the largest box).
+class CoverageBox {
+ public:
+  // Face indices must be valid for `projected` (not checked: hot path); triangles with a
+  // non-finite projected vertex are skipped, as in RenderCoverage.
+  void Render(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
+              const std::vector<Eigen::Vector2d>& projected);
+
+  int width() const { return width_; }  // of the image of the last Render
+  int height() const { return height_; }
+  // In image pixels; empty when no projection is near the image.
+  const cv::Rect& box() const { return box_; }
+  // CV_8U (0 or 255), box()'s size: a header on the buffer, valid until the next Render.
+  cv::Mat coverage() const;
+  // The full image (width() x height(), CV_8U): equal to RenderCoverage's result.
+  void CopyTo(cv::Mat* full) const;
+  // The buffer at image pixel (box().x - 1, box().y - 1), the frame's corner; rows of `stride()`
+  // bytes, box().height + 2 of them, each readable for box().width + 2 + 16 bytes.
+  const uchar* framed() const { return buffer_.data(); }
+  size_t stride() const { return stride_; }
+
+ private:
+  int width_ = 0, height_ = 0;
+  cv::Rect box_;
+  size_t stride_ = 0;
+  std::vector<uchar> buffer_;
+  std::vector<int32_t> snapped_;  // per vertex x, y in 1/256 px; INT32_MIN when not drawable
 };
 
 // Projects world points with the camera (distortion included). Points with camera z <= near_mm

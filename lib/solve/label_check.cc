@@ -4,19 +4,13 @@
 
 #include <memory>
 
+#include "io/mask_iou.h"
 #include "losses/observations.h"
+#include "model/landmarks.h"
 #include "render/rasterizer.h"
 #include "solve/mvbl.h"
 
 namespace deepcap {
-namespace {
-
-double Iou(const cv::Mat& a, const cv::Mat& b) {
-  const int both = cv::countNonZero(a & b), either = cv::countNonZero(a | b);
-  return either ? 100.0 * both / either : 100.0;
-}
-
-}  // namespace
 
 void FitLabelCheckFrames(const Character& character, const Rig& rig,
                          std::vector<LabelCheckFrame>* frames) {
@@ -43,14 +37,7 @@ LabelReport CheckLabels(const Character& character, const Rig& rig,
   report.items.assign(cameras, std::vector<CameraFrameLabels>(frames.size()));
   report.camera_bias_px.assign(cameras, Eigen::Vector2d::Zero());
   report.camera_miscalibrated.assign(cameras, false);
-  std::vector<std::pair<int, int>> pairs;
-  for (int m = 0; m < num_landmarks; ++m) {
-    const std::string& name = character.landmarks.landmarks[m].name;
-    if (name.rfind("l_", 0) == 0) {
-      const int r = character.landmarks.Find("r_" + name.substr(2));
-      if (r >= 0) pairs.emplace_back(m, r);
-    }
-  }
+  const std::vector<std::pair<int, int>> pairs = LeftRightPairs(character.landmarks);
   Rasterizer rasterizer;
   for (int c = 0; c < cameras; ++c) {
     const Camera& camera = rig.cameras[c];
@@ -94,7 +81,7 @@ LabelReport CheckLabels(const Character& character, const Rig& rig,
         ProjectPoints(camera, frame.vertices_in_world, &projected);
         cv::Mat coverage;
         rasterizer.RenderCoverage(camera, character.mesh.faces, projected, &coverage);
-        item.mask_iou = Iou(coverage, frame.masks[c] > 127);
+        item.mask_iou = MaskIoU(coverage, frame.masks[c] > 127);
         item.mask_disagrees = item.mask_iou < options.mask_min_iou;
       }
     }

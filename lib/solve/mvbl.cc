@@ -1,13 +1,11 @@
 #include "solve/mvbl.h"
 
 #include <ceres/manifold.h>
-#include <ceres/normal_prior.h>
 #include <ceres/solver.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "core/error.h"
 #include "layers/global_alignment.h"
@@ -22,27 +20,35 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 
 // Sparse normal Cholesky (SuiteSparse), single-threaded: the MVBL's solver for the stages with
 // the graph's nodes.
-ceres::Solver::Summary SolveSparse(int iterations, ceres::Problem* problem) {
+ceres::Solver::Summary SolveSparse(int iterations, bool log, ceres::Problem* problem) {
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   solver.max_num_iterations = iterations;
-  solver.minimizer_progress_to_stdout = std::getenv("DEEPCAP_DEBUG_SOLVE") != nullptr;
+  solver.minimizer_progress_to_stdout = log;
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, problem, &summary);
-  if (std::getenv("DEEPCAP_DEBUG_SOLVE"))
-    std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
+  if (log) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
   return summary;
 }
 
-// Writes a solution's DOFs, t, A and T into a frame state's parameter storage.
-void LoadParameters(const MvblFrameResult& result, FrameState* state) {
-  std::copy(result.dofs.data(), result.dofs.data() + result.dofs.size(), state->dofs.data());
-  state->translation = result.translation;
-  std::copy(result.node_euler.begin(), result.node_euler.end(), state->node_euler.begin());
-  std::copy(result.node_translation.begin(), result.node_translation.end(),
-            state->node_translation.begin());
+// Writes a solution's DOFs, t, A and T into an energy's parameters.
+void LoadParameters(const MvblFrameResult& result, FrameParameters* parameters) {
+  parameters->SetDofs(result.dofs);
+  parameters->translation() = result.translation;
+  if (parameters->NumNodes() > 0)
+    parameters->SetDeformation(result.node_euler, result.node_translation);
+}
+
+// Reads an energy's parameters back into a solution.
+void StoreParameters(const FrameParameters& parameters, MvblFrameResult* result) {
+  result->dofs = parameters.dofs();
+  result->translation = parameters.translation();
+  if (parameters.NumNodes() > 0) {
+    result->node_euler = parameters.NodeEulerVector();
+    result->node_translation = parameters.NodeTranslationVector();
+  }
 }
 
 }  // namespace
@@ -147,6 +153,25 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
       starts.push_back(dofs);
     }
   }
+  if (!pose_energy_) {
+    LossLayout layout = options_.layout;
+    layout.keypoint_translation = KeypointTranslation::kTranslationBlock;
+    std::vector<std::unique_ptr<EnergyTerm>> terms =
+        MakeTerms(kPoseTerms, options_.weights, layout);
+    if (options_.dof_prior_weight > 0) {
+      auto prior = std::make_unique<PosePriorTerm>(options_.dof_prior_weight);
+      pose_prior_ = prior.get();
+      terms.push_back(std::move(prior));
+    }
+    pose_energy_ = std::make_unique<FrameEnergy>(character_, nullptr, rig_, observations,
+                                                 std::move(terms), StateOptions(layout));
+    if (!fixed_dofs_.empty()) {
+      pose_energy_->problem().SetManifold(
+          pose_energy_->dofs_block(),
+          new ceres::SubsetManifold(character_.skeleton.NumDofs(), fixed_dofs_));
+    }
+  }
+  FrameEnergy& energy = *pose_energy_;
   FrameObservations weighted = observations;
   double best_cost = std::numeric_limits<double>::max();
   MvblFrameResult best = *result;
@@ -155,28 +180,17 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
     trial.dofs = initial;
     weighted.keypoints = observations.keypoints;
     for (int round = 0; round < options_.reweighting_rounds; ++round) {
-      FrameEnergy energy(character_, nullptr, rig_, weighted, options_.weights, kPoseTerms);
-      std::copy(trial.dofs.data(), trial.dofs.data() + trial.dofs.size(), energy.dofs_block());
-      Eigen::Map<Eigen::Vector3d>(energy.translation_block()) = trial.translation;
+      energy.SetObservations(weighted);
+      if (pose_prior_) pose_prior_->SetTarget(initial);
+      energy.parameters().SetDofs(trial.dofs);
+      energy.parameters().translation() = trial.translation;
       if (first_frame && round == 0) {
         // Start t at the closed-form global alignment of the rest landmarks.
         const GlobalAlignment alignment = GlobalAlignment::FromDetections(
             rig_, weighted.keypoints, num_landmarks, kMinKeypointConfidence);
         MvblFrameResult probe = trial;
         probe.translation.setZero();
-        Eigen::Map<Eigen::Vector3d>(energy.translation_block()) =
-            alignment.Translation(Landmarks(probe));
-      }
-      if (!fixed_dofs_.empty()) {
-        energy.problem().SetManifold(energy.dofs_block(),
-                                     new ceres::SubsetManifold(trial.dofs.size(), fixed_dofs_));
-      }
-      if (options_.dof_prior_weight > 0) {
-        const int n = static_cast<int>(trial.dofs.size());
-        energy.problem().AddResidualBlock(
-            new ceres::NormalPrior(
-                std::sqrt(options_.dof_prior_weight) * Eigen::MatrixXd::Identity(n, n), initial),
-            nullptr, energy.dofs_block());
+        energy.parameters().translation() = alignment.Translation(Landmarks(probe));
       }
       if (round == 0 && &initial == &starts.front()) result->cost_before = energy.CostPerTerm();
       ceres::Solver::Options solver;
@@ -186,8 +200,8 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
       ceres::Solver::Summary summary;
       ceres::Solve(solver, &energy.problem(), &summary);
       trial.pose_iterations += static_cast<int>(summary.iterations.size());
-      trial.dofs = Eigen::Map<const Eigen::VectorXd>(energy.dofs_block(), trial.dofs.size());
-      trial.translation = Eigen::Map<const Eigen::Vector3d>(energy.translation_block());
+      trial.dofs = energy.parameters().dofs();
+      trial.translation = energy.parameters().translation();
       // Huber weights from the reprojection errors of the original detections.
       const std::vector<Eigen::Vector3d> landmarks = Landmarks(trial);
       double cost = 0;
@@ -223,36 +237,45 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
   const auto start = std::chrono::steady_clock::now();
   if (observations.distance_fields.size() != static_cast<size_t>(rig_.Size()))
     throw Error("mvbl: the deformation stage needs one mask per camera");
-  deformation_observations_ = observations;  // in place: the functors hold its address
   if (!deformation_energy_) {
     deformation_energy_ = std::make_unique<FrameEnergy>(
-        character_, graph_, rig_, deformation_observations_, options_.weights, kDeformationTerms);
+        character_, graph_, rig_, observations, options_.weights, kDeformationTerms,
+        options_.layout);
   }
   FrameEnergy& energy = *deformation_energy_;
-  energy.ObservationsChanged();
-  LoadParameters(*result, &energy.state());
+  energy.SetObservations(observations);
+  LoadParameters(*result, &energy.parameters());
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_before[term] = cost;
   const ceres::Solver::Summary summary =
-      SolveSparse(options_.deformation_iterations, &energy.problem());
+      SolveSparse(options_.deformation_iterations, options_.log_solver, &energy.problem());
   result->deformation_iterations = static_cast<int>(summary.iterations.size());
-  result->node_euler = energy.state().node_euler;
-  result->node_translation = energy.state().node_translation;
+  result->node_euler = energy.parameters().NodeEulerVector();
+  result->node_translation = energy.parameters().NodeTranslationVector();
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
   result->deformation_seconds = Seconds(start);
 }
 
 void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
-  refinement_observations_ = observations;  // in place: the functors hold its address
+  refinement_observations_ = observations;
   refinement_observations_.keypoints = pose_keypoints_;
   const int num_dofs = static_cast<int>(result->dofs.size());
   if (!refinement_energy_) {
     LossWeights weights = options_.weights;
-    weights.couple_pose = true;
     weights.keypoint = options_.refinement_keypoint_weight;
+    LossLayout layout = options_.layout;
+    layout.couple_pose = true;
+    layout.keypoint_translation = KeypointTranslation::kTranslationBlock;
+    std::vector<std::unique_ptr<EnergyTerm>> terms =
+        MakeTerms(kPoseTerms | kDeformationTerms, weights, layout);
+    if (options_.dof_prior_weight > 0) {
+      auto prior = std::make_unique<PosePriorTerm>(options_.dof_prior_weight);
+      refinement_prior_ = prior.get();
+      terms.push_back(std::move(prior));
+    }
     refinement_energy_ =
-        std::make_unique<FrameEnergy>(character_, graph_, rig_, refinement_observations_, weights,
-                                      kPoseTerms | kDeformationTerms);
+        std::make_unique<FrameEnergy>(character_, graph_, rig_, refinement_observations_,
+                                      std::move(terms), StateOptions(layout));
     FrameEnergy& energy = *refinement_energy_;
     // The DOFs no landmark moves (wrists, fingers, face) are free here: the silhouettes see them,
     // and the prior towards the pose stage's values keeps them from drifting.
@@ -260,33 +283,22 @@ void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFram
     if (!held.empty()) {
       energy.problem().SetManifold(energy.dofs_block(), new ceres::SubsetManifold(num_dofs, held));
     }
+    std::vector<int> free_dofs;
     for (int d = 0; d < num_dofs; ++d)
-      if (!std::binary_search(held.begin(), held.end(), d))
-        energy.state().derivative_dofs.push_back(d);
+      if (!std::binary_search(held.begin(), held.end(), d)) free_dofs.push_back(d);
+    energy.state().SetDerivativeDofs(free_dofs);
   }
   FrameEnergy& energy = *refinement_energy_;
-  energy.ObservationsChanged();
-  LoadParameters(*result, &energy.state());
+  energy.SetObservations(refinement_observations_);
+  LoadParameters(*result, &energy.parameters());
   // The pose stage's prior, now towards its solution.
-  if (refinement_prior_) energy.problem().RemoveResidualBlock(refinement_prior_);
-  refinement_prior_ = nullptr;
-  if (options_.dof_prior_weight > 0) {
-    refinement_prior_ = energy.problem().AddResidualBlock(
-        new ceres::NormalPrior(
-            std::sqrt(options_.dof_prior_weight) * Eigen::MatrixXd::Identity(num_dofs, num_dofs),
-            result->dofs),
-        nullptr, energy.dofs_block());
-  }
-  const unsigned all = kDofsGroup | kTranslationGroup | kNodeEulerGroup | kNodeTranslationGroup;
-  result->refinement_cost_before = energy.Evaluate(all, nullptr);
+  if (refinement_prior_) refinement_prior_->SetTarget(result->dofs);
+  result->refinement_cost_before = energy.Evaluate(kAllGroups, nullptr);
   const ceres::Solver::Summary summary =
-      SolveSparse(options_.refinement_iterations, &energy.problem());
+      SolveSparse(options_.refinement_iterations, options_.log_solver, &energy.problem());
   result->refinement_iterations = static_cast<int>(summary.iterations.size());
-  result->dofs = Eigen::Map<const Eigen::VectorXd>(energy.dofs_block(), num_dofs);
-  result->translation = energy.state().translation;
-  result->node_euler = energy.state().node_euler;
-  result->node_translation = energy.state().node_translation;
-  result->refinement_cost_after = energy.Evaluate(all, nullptr);
+  StoreParameters(energy.parameters(), result);
+  result->refinement_cost_after = energy.Evaluate(kAllGroups, nullptr);
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
   result->refinement_seconds = Seconds(start);
 }

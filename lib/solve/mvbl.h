@@ -22,6 +22,7 @@
 
 #include "layers/deformation_layer.h"
 #include "losses/frame_energy.h"
+#include "losses/pose_prior_term.h"
 #include "model/camera.h"
 #include "model/character.h"
 #include "model/embedded_graph.h"
@@ -38,8 +39,12 @@ struct MvblOptions {
   LossWeights weights = [] {
     LossWeights w;
     w.arap = 0.1;
-    w.silhouette_rows = 4;
     return w;
+  }();
+  LossLayout layout = [] {
+    LossLayout l;
+    l.silhouette_rows = 4;
+    return l;
   }();
   double huber_px = 8.0;       // reprojection error beyond which a detection is down-weighted
   int reweighting_rounds = 3;  // pose solves with updated detection weights
@@ -60,8 +65,10 @@ struct MvblOptions {
   double refinement_keypoint_weight = 10.0;
   int root_restarts = 4;  // first frame: root rotations about the vertical axis tried
   // Weak pull of the DOFs towards the start of the frame (the previous solution), px^2 per
-  // DOF unit^2: it settles what the landmarks do not observe (redundant spine joints, limb twist).
+  // DOF unit^2 (PosePriorTerm): it settles what the landmarks do not observe (redundant spine
+  // joints, limb twist).
   double dof_prior_weight = 100.0;
+  bool log_solver = false;  // Ceres' progress and full reports of the sparse stages to stderr
 };
 
 struct MvblFrameResult {
@@ -103,13 +110,16 @@ class MvblSolver {
   const Rig& rig_;
   MvblOptions options_;
   std::unique_ptr<DeformationLayer> layer_;  // with a graph
-  // The deformation stage's energy; its functors read the frame's observations from here.
-  FrameObservations deformation_observations_;
+  // The deformation stage's energy, built at the first frame and re-targeted to each frame.
   std::unique_ptr<FrameEnergy> deformation_energy_;
+  // The pose stage's energy (L_kp, L_limit and the DOF prior), reused for every round, restart
+  // and frame.
+  std::unique_ptr<FrameEnergy> pose_energy_;
+  PosePriorTerm* pose_prior_ = nullptr;  // owned by pose_energy_
   // The refinement's energy, likewise reused, and the pose stage's reweighted detections.
   FrameObservations refinement_observations_;
   std::unique_ptr<FrameEnergy> refinement_energy_;
-  ceres::ResidualBlockId refinement_prior_ = nullptr;
+  PosePriorTerm* refinement_prior_ = nullptr;  // owned by refinement_energy_
   std::vector<std::vector<Eigen::Vector3d>> pose_keypoints_;
   std::vector<RigidTransformd> rest_joint_from_world_;
   std::vector<int> fixed_dofs_;      // drive prismatic joints or move no landmark

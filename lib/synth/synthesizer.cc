@@ -16,6 +16,7 @@
 #include "io/bvh.h"
 #include "io/character_io.h"
 #include "io/deformation_io.h"
+#include "io/mask_iou.h"
 #include "io/mesh_io.h"
 #include "io/openpose.h"
 #include "io/points_json.h"
@@ -26,6 +27,7 @@
 #include "io/skeletool_motion.h"
 #include "layers/deformation_layer.h"
 #include "model/kinematics.h"
+#include "model/landmarks.h"
 #include "model/studio_rig.h"
 #include "render/rasterizer.h"
 #include "synth/secondary_motion.h"
@@ -82,23 +84,6 @@ void WriteImageAtomically(const std::string& path, const cv::Mat& image,
     throw Error(path + ": cannot write image");
   }
   RenameFile(tmp, path);
-}
-
-double Iou(const cv::Mat& a, const cv::Mat& b) {
-  const int both = cv::countNonZero(a & b), either = cv::countNonZero(a | b);
-  return either ? 100.0 * both / either : 100.0;
-}
-
-// The left/right landmark pairs a detector may confuse.
-std::vector<std::pair<int, int>> LeftRightPairs(const LandmarkSet& landmarks) {
-  std::vector<std::pair<int, int>> pairs;
-  for (int m = 0; m < landmarks.Size(); ++m) {
-    const std::string& name = landmarks.landmarks[m].name;
-    if (name.rfind("l_", 0) != 0) continue;
-    const int other = landmarks.Find("r_" + name.substr(2));
-    if (other >= 0) pairs.emplace_back(m, other);
-  }
-  return pairs;
 }
 
 struct Scene {
@@ -406,7 +391,7 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
     cv::Mat ca, cb;
     rasterizer.RenderCoverage(camera, character.mesh.faces, a, &ca);
     rasterizer.RenderCoverage(camera, character.mesh.faces, b, &cb);
-    loss += 100.0 - Iou(ca, cb);
+    loss += 100.0 - MaskIoU(ca, cb);
   }
   stats.skinned_iou_loss_percent = loss / scene.rig.Size();
   return stats;

@@ -24,5 +24,45 @@ TEST(FrameSelection, RejectsBadSpecs) {
   EXPECT_THROW(ParseFrameSelection("-1", 10), Error);
 }
 
+TEST(FrameSelection, ToleratesSpacesAroundListItems) {
+  EXPECT_EQ(ParseFrameSelection("0, 10 ,20", 30), (std::vector<int>{0, 10, 20}));
+  EXPECT_THROW(ParseFrameSelection("0,,2", 10), Error);  // an empty item is not a frame
+}
+
+TEST(Shard, ParsesIOverN) {
+  EXPECT_EQ(ParseShard("").index, 0);
+  EXPECT_EQ(ParseShard("").count, 1);
+  const Shard shard = ParseShard("3/8");
+  EXPECT_EQ(shard.index, 3);
+  EXPECT_EQ(shard.count, 8);
+}
+
+TEST(Shard, RejectsMalformedSpecsNamingTheFlag) {
+  for (const char* spec : {"2/2", "3/2", "-1/2", "0/0", "1", "1/", "/2", "a/b", "1/2/3", "1/2x"}) {
+    try {
+      ParseShard(spec);
+      ADD_FAILURE() << spec << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                std::string("--shard: expected i/n with 0 <= i < n, found '") + spec + "'");
+    }
+  }
+}
+
+TEST(Shard, ChunksAreContiguousAndJoinToTheList) {
+  const std::vector<int> frames = {10, 11, 12, 13, 14};
+  // size * i / n: 5 * 0 / 2 = 0, 5 * 1 / 2 = 2, 5 * 2 / 2 = 5.
+  EXPECT_EQ(ShardFrames(frames, ParseShard("0/2")), (std::vector<int>{10, 11}));
+  EXPECT_EQ(ShardFrames(frames, ParseShard("1/2")), (std::vector<int>{12, 13, 14}));
+  // Thirds of 5: bounds 0, 1, 3, 5.
+  EXPECT_EQ(ShardFrames(frames, ParseShard("0/3")), (std::vector<int>{10}));
+  EXPECT_EQ(ShardFrames(frames, ParseShard("1/3")), (std::vector<int>{11, 12}));
+  EXPECT_EQ(ShardFrames(frames, ParseShard("2/3")), (std::vector<int>{13, 14}));
+  // More shards than frames: some are empty.
+  EXPECT_EQ(ShardFrames({7, 8}, ParseShard("0/4")), std::vector<int>{});
+  EXPECT_EQ(ShardFrames({7, 8}, ParseShard("1/4")), std::vector<int>{7});
+  EXPECT_EQ(ShardFrames(frames, Shard()), frames);
+}
+
 }  // namespace
 }  // namespace deepcap

@@ -86,5 +86,23 @@ TEST(Rotation, EulerJetMatchesFiniteDifferences) {
   }
 }
 
+TEST(Rotation, EulerZYXDerivativesMatchJets) {
+  std::mt19937 rng(11);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d e = RandomVector(&rng, M_PI);
+    using Jet = ceres::Jet<double, 3>;
+    const Jet euler[3] = {Jet(e[0], 0), Jet(e[1], 1), Jet(e[2], 2)};
+    const Matrix3<Jet> r = EulerZYXToRotationMatrix(euler);
+    Eigen::Matrix3d derivatives[3];
+    EulerZYXDerivatives(e.data(), derivatives);
+    for (int a = 0; a < 3; ++a) {
+      for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col)
+          EXPECT_NEAR(derivatives[a](row, col), r(row, col).v[a], 1e-12)
+              << "angle " << a << " entry " << row << "," << col;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace deepcap

@@ -9,16 +9,6 @@
 namespace deepcap {
 namespace {
 
-TEST(SurfaceMetrics, IouOfTwoSquaresOverlappingByHalf) {
-  cv::Mat a = cv::Mat::zeros(40, 40, CV_8U), b = cv::Mat::zeros(40, 40, CV_8U);
-  a(cv::Rect(5, 5, 10, 10)).setTo(255);
-  b(cv::Rect(10, 5, 10, 10)).setTo(255);
-  EXPECT_NEAR(MaskIoU(a, b), 100.0 * 50 / 150, 1e-12);
-  EXPECT_DOUBLE_EQ(MaskIoU(a, a), 100.0);
-  EXPECT_DOUBLE_EQ(MaskIoU(cv::Mat::zeros(4, 4, CV_8U), cv::Mat::zeros(4, 4, CV_8U)), 100.0);
-  EXPECT_THROW(MaskIoU(a, cv::Mat::zeros(4, 4, CV_8U)), Error);
-}
-
 Camera TestCamera(const std::string& name, double x) {
   Camera camera;
   camera.name = name;

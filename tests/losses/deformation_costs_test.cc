@@ -21,6 +21,8 @@
 namespace deepcap {
 namespace {
 
+constexpr double kHalf = 0.5;  // a landmark weight lambda
+
 class DeformationCostsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -34,7 +36,7 @@ class DeformationCostsTest : public ::testing::Test {
     pose_ = new Eigen::VectorXd(motion.frames[500]);
     // Aim the ring at the posed body.
     FrameState probe(*character_, graph_, Rig());
-    probe.dofs = *pose_;
+    probe.parameters().dofs() = *pose_;
     probe.Update();
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& v : probe.vertices_in_world()) centre += v;
@@ -70,8 +72,8 @@ class DeformationCostsTest : public ::testing::Test {
   static std::vector<const double*> VertexParameters(const FrameState& state, int vertex) {
     std::vector<const double*> parameters;
     for (int e = graph_->vertex_begin[vertex]; e < graph_->vertex_begin[vertex + 1]; ++e) {
-      parameters.push_back(&state.node_euler[3 * graph_->vertex_node[e]]);
-      parameters.push_back(&state.node_translation[3 * graph_->vertex_node[e]]);
+      parameters.push_back(state.parameters().euler_block(graph_->vertex_node[e]));
+      parameters.push_back(state.parameters().node_translation_block(graph_->vertex_node[e]));
     }
     return parameters;
   }
@@ -79,15 +81,15 @@ class DeformationCostsTest : public ::testing::Test {
   // A state at the test pose with a deformation drawn by Randomize (none without `rng`).
   std::unique_ptr<FrameState> PosedState(std::mt19937* rng, double angle, double mm) const {
     auto state = std::make_unique<FrameState>(*character_, graph_, *rig_);
-    state->dofs = *pose_;
+    state->parameters().dofs() = *pose_;
     if (rng) Randomize(rng, angle, mm, state.get());
     return state;
   }
 
   static void Randomize(std::mt19937* rng, double angle, double mm, FrameState* state) {
     std::normal_distribution<double> n;
-    for (double& a : state->node_euler) a = angle * n(*rng);
-    for (double& t : state->node_translation) t = mm * n(*rng);
+    for (double& a : state->parameters().node_euler()) a = angle * n(*rng);
+    for (double& t : state->parameters().node_translation()) t = mm * n(*rng);
   }
 
   static Character* character_;
@@ -101,6 +103,15 @@ EmbeddedGraph* DeformationCostsTest::graph_ = nullptr;
 Eigen::VectorXd* DeformationCostsTest::pose_ = nullptr;
 Rig* DeformationCostsTest::rig_ = nullptr;
 
+// A_0..A_{K-1}, T_0..T_{K-1}: the blocks of a gradient over kDeformationGroups, in its order.
+std::vector<double*> DeformationBlocks(FrameEnergy* energy) {
+  std::vector<double*> blocks;
+  const int nodes = energy->parameters().NumNodes();
+  for (int k = 0; k < nodes; ++k) blocks.push_back(energy->euler_block(k));
+  for (int k = 0; k < nodes; ++k) blocks.push_back(energy->node_translation_block(k));
+  return blocks;
+}
+
 std::vector<const ceres::Manifold*> NoManifolds(const ceres::CostFunction& cost) {
   return std::vector<const ceres::Manifold*>(cost.parameter_block_sizes().size(), nullptr);
 }
@@ -110,7 +121,7 @@ TEST_F(DeformationCostsTest, SilhouetteGradientCheckerAtRandomPoints) {
   const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.05, 8.0);
   const FrameObservations observations = Observe(truth.get(), 6.0);
   FrameState state(*character_, graph_, *rig_);
-  state.dofs = *pose_;
+  state.parameters().dofs() = *pose_;
   // GradientChecker differentiates with Ridders' method from 1% of the parameter: far enough to
   // cross pixel cells of the piecewise-bilinear distance field. Start it well inside a cell.
   ceres::NumericDiffOptions numeric;
@@ -143,7 +154,7 @@ TEST_F(DeformationCostsTest, CompactSilhouetteRowsKeepCostAndGradient) {
   const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.05, 8.0);
   const FrameObservations observations = Observe(truth.get(), 6.0);
   FrameState state(*character_, graph_, *rig_);
-  state.dofs = *pose_;
+  state.parameters().dofs() = *pose_;
   Randomize(&rng, 0.05, 8.0, &state);
   state.Update();
   ceres::NumericDiffOptions numeric;
@@ -211,11 +222,13 @@ TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
   for (int rows : {0, 4}) {
     LossWeights weights;
     weights.arap = 0.5;  // a non-unit weight and the soft-L1 loss inside the per-term sums
-    weights.silhouette_rows = rows;
-    FrameEnergy energy(*character_, graph_, *rig_, observations, weights, kDeformationTerms);
-    energy.state().dofs = *pose_;
-    std::copy(euler.begin(), euler.end(), energy.state().node_euler.begin());
-    std::copy(translation.begin(), translation.end(), energy.state().node_translation.begin());
+    LossLayout layout;
+    layout.silhouette_rows = rows;
+    FrameEnergy energy(*character_, graph_, *rig_, observations, weights, kDeformationTerms,
+                       layout);
+    energy.state().parameters().dofs() = *pose_;
+    std::copy(euler.begin(), euler.end(), energy.state().parameters().node_euler().begin());
+    std::copy(translation.begin(), translation.end(), energy.state().parameters().node_translation().begin());
     const std::map<std::string, double> costs = energy.CostPerTerm();
     ASSERT_EQ(costs.size(), 3u);
     double sum = 0;
@@ -241,12 +254,14 @@ TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
   const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.03, 5.0);
   const FrameObservations observations = Observe(truth.get(), 4.0);
   FrameState state(*character_, graph_, *rig_);
-  state.dofs = *pose_;
+  state.parameters().dofs() = *pose_;
   Randomize(&rng, 0.03, 5.0, &state);
-  state.pose_derivatives = true;
+  ModelNeeds needs = state.needs();
+  needs.pose_derivatives = true;
+  state.SetNeeds(needs);
   state.Update();
   state.UpdatePoseDerivatives();
-  const int num_dofs = static_cast<int>(state.dofs.size());
+  const int num_dofs = static_cast<int>(state.NumDofs());
   // Residuals of `cost` at the state's current point.
   auto residuals_of = [&](const ceres::CostFunction& cost, const std::vector<const double*>& p) {
     std::vector<double> r(cost.num_residuals());
@@ -292,13 +307,13 @@ TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
       const int d = moving.empty()
                         ? std::uniform_int_distribution<int>(0, num_dofs - 1)(rng)
                         : moving[std::uniform_int_distribution<int>(0, moving.size() - 1)(rng)];
-      const Eigen::VectorXd fd = central(cost, p, &state.dofs[d]);
+      const Eigen::VectorXd fd = central(cost, p, &state.parameters().dofs()[d]);
       EXPECT_LT((fd - dofs_jacobian.col(d)).norm(), 1e-4 * std::max(1.0, fd.norm()))
           << what << ", DOF " << d;
       compared += fd.norm() > 0;
     }
     for (int c = 0; c < 3; ++c) {
-      const Eigen::VectorXd fd = central(cost, p, &state.translation[c]);
+      const Eigen::VectorXd fd = central(cost, p, &state.parameters().translation_block()[c]);
       EXPECT_LT((fd - t_jacobian.col(c)).norm(), 1e-4 * std::max(1.0, fd.norm()))
           << what << ", t" << c;
     }
@@ -310,8 +325,8 @@ TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
     const int vertex = boundary[n * boundary.size() / 5];
     std::vector<const double*> p = VertexParameters(state, vertex);
     const int dofs_block = static_cast<int>(p.size());
-    p.push_back(state.dofs.data());
-    p.push_back(state.translation.data());
+    p.push_back(state.parameters().dofs_block());
+    p.push_back(state.parameters().translation_block());
     const SilhouetteCost cost(state, observations, vertex, 2.0, 1.0, 4, /*with_pose=*/true);
     const auto j = check(cost, p, dofs_block, "silhouette vertex " + std::to_string(vertex));
     // The A, T blocks agree with the pose-free functor's.
@@ -327,12 +342,12 @@ TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
   for (int m = 0; m < character_->landmarks.Size(); m += 7) {
     const int g = graph_->landmark_node[m];
     const std::unique_ptr<ceres::CostFunction> cost =
-        MakeKeypointGraphCost(state, observations, m, 1.5, 0.5, /*with_pose=*/true);
-    const std::vector<const double*> p = {&state.node_euler[3 * g], &state.node_translation[3 * g],
-                                          state.dofs.data(), state.translation.data()};
+        MakeKeypointGraphCost(state, observations, m, 1.5, &kHalf, /*with_pose=*/true);
+    const std::vector<const double*> p = {&state.parameters().node_euler()[3 * g], &state.parameters().node_translation()[3 * g],
+                                          state.parameters().dofs_block(), state.parameters().translation_block()};
     check(*cost, p, 2, "keypoint graph " + std::to_string(m));
     const std::unique_ptr<ceres::CostFunction> plain =
-        MakeKeypointGraphCost(state, observations, m, 1.5, 0.5);
+        MakeKeypointGraphCost(state, observations, m, 1.5, &kHalf);
     EXPECT_LT((residuals_of(*cost, p) - residuals_of(*plain, p)).norm(), 1e-9);
   }
   EXPECT_GE(compared, 25);  // the probed DOFs move the probed points
@@ -351,8 +366,11 @@ TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
     observations.contours.push_back(MaskContourPixels(coverage));
   }
   FrameState state(*character_, graph_, *rig_);
-  state.dofs = *pose_;
-  state.contours = &observations.contours;
+  state.parameters().dofs() = *pose_;
+  ModelNeeds needs = state.needs();
+  needs.contour_pulls = true;
+  state.SetNeeds(needs);
+  state.SetContours(&observations.contours);
   Randomize(&rng, 0.02, 3.0, &state);
   state.Update();
   ceres::NumericDiffOptions numeric;
@@ -360,7 +378,7 @@ TEST_F(DeformationCostsTest, DataToModelPullIsExactAndMatchesItsJacobian) {
   const int c = 3;
   int probes = 0;
   for (int vertex : state.boundary(c)) {
-    const FrameState::ContourPull* pull = state.Pull(c, vertex);
+    const ContourPull* pull = state.Pull(c, vertex);
     if (!pull || probes >= 5) continue;
     ++probes;
     // Brute force: the contour pixels whose nearest boundary vertex (within 30 px) is this one.
@@ -397,16 +415,16 @@ TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) 
   const std::unique_ptr<FrameState> truth = PosedState(nullptr, 0.0, 0.0);
   const FrameObservations observations = Observe(truth.get(), 4.0);
   FrameState state(*character_, graph_, *rig_);
-  state.dofs = *pose_;
+  state.parameters().dofs() = *pose_;
   state.Update();
   ceres::NumericDiffOptions numeric;
   for (int point = 0; point < 20; ++point) {
     Randomize(&rng, 0.2, 20.0, &state);
     const int m = point % character_->landmarks.Size();
     const std::unique_ptr<ceres::CostFunction> kpg =
-        MakeKeypointGraphCost(state, observations, m, 1.5, 0.5);
+        MakeKeypointGraphCost(state, observations, m, 1.5, &kHalf);
     const int g = graph_->landmark_node[m];
-    const double* kpg_parameters[2] = {&state.node_euler[3 * g], &state.node_translation[3 * g]};
+    const double* kpg_parameters[2] = {&state.parameters().node_euler()[3 * g], &state.parameters().node_translation()[3 * g]};
     const std::vector<const ceres::Manifold*> manifolds = NoManifolds(*kpg);
     ceres::GradientChecker kpg_checker(kpg.get(), &manifolds, numeric);
     ceres::GradientChecker::ProbeResults results;
@@ -415,8 +433,8 @@ TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) 
     const int e = std::uniform_int_distribution<int>(0, graph_->NumEdges() - 1)(rng);
     const int k = graph_->edges[e][0], l = graph_->edges[e][1];
     const std::unique_ptr<ceres::CostFunction> arap = MakeArapCost(*graph_, k, l);
-    const double* arap_parameters[3] = {&state.node_euler[3 * k], &state.node_translation[3 * k],
-                                        &state.node_translation[3 * l]};
+    const double* arap_parameters[3] = {&state.parameters().node_euler()[3 * k], &state.parameters().node_translation()[3 * k],
+                                        &state.parameters().node_translation()[3 * l]};
     const std::vector<const ceres::Manifold*> arap_manifolds = NoManifolds(*arap);
     ceres::GradientChecker arap_checker(arap.get(), &arap_manifolds, numeric);
     EXPECT_TRUE(arap_checker.Probe(arap_parameters, 1e-6, &results)) << results.error_log;
@@ -442,9 +460,9 @@ TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGrad
   const std::unique_ptr<FrameState> truth = PosedState(&rng, 0.03, 5.0);
   auto mean_pull = [&](const FrameObservations& observations) {
     FrameState state(*character_, graph_, *rig_);
-    state.dofs = truth->dofs;
-    state.node_euler = truth->node_euler;
-    state.node_translation = truth->node_translation;
+    state.parameters().dofs() = truth->parameters().dofs();
+    state.parameters().node_euler() = truth->parameters().node_euler();
+    state.parameters().node_translation() = truth->parameters().node_translation();
     state.Update();
     double total = 0;
     int count = 0;
@@ -462,16 +480,16 @@ TEST_F(DeformationCostsTest, SilhouetteIsSmallAtTheTruthAndDecreasesAlongItsGrad
   // Cost decreases along the negative gradient (w.r.t. A and T) from a perturbed state.
   const FrameObservations observations = Observe(truth.get());
   FrameEnergy energy(*character_, graph_, *rig_, observations, LossWeights(), kSilhouetteTerm);
-  energy.state().dofs = truth->dofs;
-  energy.state().node_euler = truth->node_euler;
-  energy.state().node_translation = truth->node_translation;
-  for (double& t : energy.state().node_translation) t += 6.0;
+  energy.state().parameters().dofs() = truth->parameters().dofs();
+  energy.state().parameters().node_euler() = truth->parameters().node_euler();
+  energy.state().parameters().node_translation() = truth->parameters().node_translation();
+  for (double& t : energy.state().parameters().node_translation()) t += 6.0;
   Eigen::VectorXd gradient;
   const unsigned groups = kNodeEulerGroup | kNodeTranslationGroup;
   const double cost = energy.Evaluate(groups, &gradient);
   ASSERT_EQ(gradient.size(), 6 * graph_->NumNodes());
   ASSERT_GT(gradient.norm(), 0.0);
-  const std::vector<double*> blocks = energy.Blocks(groups);
+  const std::vector<double*> blocks = DeformationBlocks(&energy);
   const double step = 1e-3 / gradient.cwiseAbs().maxCoeff();
   for (size_t b = 0; b < blocks.size(); ++b)
     for (int c = 0; c < 3; ++c) blocks[b][c] -= step * gradient[3 * b + c];
@@ -486,9 +504,9 @@ TEST_F(DeformationCostsTest, FrameEnergyGradientMatchesFiniteDifferencesAndBatch
   auto make = [&](std::vector<double> euler) {
     auto energy = std::make_unique<FrameEnergy>(*character_, graph_, *rig_, observations,
                                                 LossWeights(), terms);
-    energy->state().dofs = truth->dofs;
+    energy->state().parameters().dofs() = truth->parameters().dofs();
     // Write into the state's storage: the problem's parameter blocks point at it.
-    std::copy(euler.begin(), euler.end(), energy->state().node_euler.begin());
+    std::copy(euler.begin(), euler.end(), energy->state().parameters().node_euler().begin());
     return energy;
   };
   std::vector<double> euler(3 * graph_->NumNodes());
@@ -498,7 +516,7 @@ TEST_F(DeformationCostsTest, FrameEnergyGradientMatchesFiniteDifferencesAndBatch
   Eigen::VectorXd gradient;
   const unsigned groups = kNodeEulerGroup | kNodeTranslationGroup;
   energy->Evaluate(groups, &gradient);
-  const std::vector<double*> blocks = energy->Blocks(groups);
+  const std::vector<double*> blocks = DeformationBlocks(energy.get());
   for (int probe = 0; probe < 10; ++probe) {
     const int b = graph_->landmark_node[probe] + (probe % 2) * graph_->NumNodes();
     const int c = probe % 3;

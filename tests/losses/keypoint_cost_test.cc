@@ -272,17 +272,21 @@ TEST_F(KeypointCostTest, NewDetectionsActAsANewCost) {
   const Eigen::VectorXd second = RandomPose(*character_, 0.3, &rng);
   const FrameObservations a = DetectPose(first, 3.0, 0.1, &rng);
   const FrameObservations b = DetectPose(second, 3.0, 0.1, &rng);
-  const auto reused = MakeCost(a, KeypointTranslation::kTranslationBlock);
-  reused->SetDetections(b.keypoints);
-  const auto fresh = MakeCost(b, KeypointTranslation::kTranslationBlock);
-  Eigen::VectorXd r_reused, r_fresh;
-  ASSERT_TRUE(Evaluate(*reused, second, Eigen::Vector3d::Zero(), &r_reused));
-  ASSERT_TRUE(Evaluate(*fresh, second, Eigen::Vector3d::Zero(), &r_fresh));
-  EXPECT_GT(r_fresh.norm(), 0.0);
-  EXPECT_EQ((r_reused - r_fresh).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_THROW(reused->SetDetections({}), Error);
-  EXPECT_THROW(MakeCost(a, KeypointTranslation::kGlobalAlignment)->SetDetections(b.keypoints),
-               Error);
+  // Both modes: with the global alignment the re-targeted cost recomputes the alignment too.
+  for (const KeypointTranslation mode :
+       {KeypointTranslation::kTranslationBlock, KeypointTranslation::kGlobalAlignment}) {
+    const auto reused = MakeCost(a, mode);
+    reused->SetDetections(b.keypoints);
+    const auto fresh = MakeCost(b, mode);
+    Eigen::VectorXd r_reused, r_fresh;
+    std::vector<Eigen::MatrixXd> j_reused, j_fresh;
+    ASSERT_TRUE(Evaluate(*reused, second, Eigen::Vector3d::Zero(), &r_reused, &j_reused));
+    ASSERT_TRUE(Evaluate(*fresh, second, Eigen::Vector3d::Zero(), &r_fresh, &j_fresh));
+    EXPECT_GT(r_fresh.norm(), 0.0);
+    EXPECT_EQ((r_reused - r_fresh).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((j_reused[0] - j_fresh[0]).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_THROW(reused->SetDetections({}), Error);
+  }
 }
 
 TEST_F(KeypointCostTest, WeightScalesResidualsBySquareRoot) {

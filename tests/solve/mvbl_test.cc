@@ -12,6 +12,7 @@
 #include "model/kinematics.h"
 #include "render/rasterizer.h"
 #include "small_ddc_recipe.h"
+#include "solve/frame_observations_io.h"
 #include "synth/synthesizer.h"
 #include "test_data.h"
 
@@ -42,13 +43,9 @@ SmallDdcScene LoadScene(const std::string& seq) {
 }
 
 FrameObservations ReadObservations(const SmallDdcScene& scene, int frame) {
-  FrameObservations observations;
-  for (int c = 0; c < scene.sequence.rig().Size(); ++c) {
-    observations.keypoints.push_back(
-        scene.sequence.ReadLandmarkDetections(c, frame, scene.character.landmarks));
-    observations.distance_fields.emplace_back(scene.sequence.ReadMask(c, frame));
-  }
-  return observations;
+  ObservationRequest request;
+  request.silhouettes = true;
+  return ReadFrameObservations(scene.sequence, frame, scene.character.landmarks, request);
 }
 
 // Mean distance (mm) of a solution's landmarks to the truth.

@@ -1,0 +1,34 @@
+#include "losses/silhouette_boundaries.h"
+
+#include "render/boundary_vertices.h"
+
+namespace deepcap {
+
+void SilhouetteBoundaries::Update(const Rig& rig, const Mesh& mesh,
+                                  const std::vector<Eigen::Vector3d>& vertices_in_world,
+                                  const BoundaryOptions& options) {
+  const int cameras = rig.Size(), n = static_cast<int>(vertices_in_world.size());
+  projected_.resize(cameras);
+  vertex_depth_.resize(cameras);
+  boundary_.resize(cameras);
+  flags_.resize(cameras);
+  for (int c = 0; c < cameras; ++c) {
+    const Camera& camera = rig.cameras[c];
+    ProjectPoints(camera, vertices_in_world, &projected_[c]);
+    boundary_[c].clear();
+    if (options.depth_aware) {
+      rasterizer_.Render(camera, mesh, vertices_in_world, RasterOutputs(), nullptr, &buffers_);
+      vertex_depth_[c].resize(n);
+      for (int i = 0; i < n; ++i) vertex_depth_[c][i] = camera.Depth(vertices_in_world[i]);
+      FindVisibleBoundaryVertices(projected_[c], vertex_depth_[c], buffers_.coverage,
+                                  buffers_.depth, options.depth_tolerance_mm, &boundary_[c]);
+    } else {
+      rasterizer_.RenderCoverage(camera, mesh.faces, projected_[c], &coverage_);
+      FindBoundaryVertices(projected_[c], coverage_, &boundary_[c]);
+    }
+    flags_[c].assign(n, 0);
+    for (int i : boundary_[c]) flags_[c][i] = 1;
+  }
+}
+
+}  // namespace deepcap

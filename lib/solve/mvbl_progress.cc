@@ -1,0 +1,102 @@
+#include "solve/mvbl_progress.h"
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace deepcap {
+namespace {
+
+nlohmann::json FrameToJson(const MvblProgressFrame& f) {
+  const MvblFrameResult& r = f.result;
+  return {{"frame", f.frame},
+          {"dofs", std::vector<double>(r.dofs.data(), r.dofs.data() + r.dofs.size())},
+          {"t", {r.translation.x(), r.translation.y(), r.translation.z()}},
+          {"A", r.node_euler},
+          {"T", r.node_translation},
+          {"report", f.report}};
+}
+
+MvblProgressFrame FrameFromJson(const nlohmann::json& j) {
+  MvblProgressFrame f;
+  f.frame = j.at("frame");
+  const std::vector<double> dofs = j.at("dofs");
+  f.result.dofs = Eigen::Map<const Eigen::VectorXd>(dofs.data(), dofs.size());
+  const std::vector<double> t = j.at("t");
+  if (t.size() != 3) throw Error("t: expected 3 numbers");
+  f.result.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+  f.result.node_euler = j.at("A").get<std::vector<double>>();
+  f.result.node_translation = j.at("T").get<std::vector<double>>();
+  f.report = j.at("report");
+  return f;
+}
+
+}  // namespace
+
+std::string MvblProgressPath(const std::string& out) { return out + "/mvbl_progress.jsonl"; }
+
+nlohmann::json MvblProgressHeader(const MvblRequest& r) {
+  return {{"format", kMvblProgressFormat},
+          {"dataset", std::filesystem::absolute(r.dataset).lexically_normal().string()},
+          {"frames", r.frames},
+          {"cameras", r.cameras},
+          {"graph", r.graph},
+          {"stages", r.stages},
+          {"pose_iterations", r.pose_iterations},
+          {"deformation_iterations", r.deformation_iterations},
+          {"refine_iterations", r.refine_iterations},
+          {"refine_keypoint_weight", r.refine_keypoint_weight},
+          {"weights",
+           {r.keypoint_weight, r.silhouette_weight, r.arap_weight, r.keypoint_graph_weight,
+            r.data_to_model}}};
+}
+
+std::vector<MvblProgressFrame> ReadMvblProgress(const std::string& path,
+                                                const nlohmann::json& header) {
+  std::vector<MvblProgressFrame> done;
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) return done;
+  if (nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false) != header)
+    throw Error(path +
+                ":1: expected the progress of this request (same dataset, frames, "
+                "cameras, graph, stages and settings); remove it or pass --resume=false");
+  std::vector<std::string> kept = {line};
+  const std::vector<int> frames = header.at("frames");
+  while (done.size() < frames.size() && std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("frame") ||
+        j["frame"] != frames[done.size()])
+      break;
+    try {
+      done.push_back(FrameFromJson(j));
+    } catch (const std::exception&) {  // a line cut where it still parses: like a torn one
+      break;
+    }
+    kept.push_back(line);
+  }
+  WriteFileAtomically(path, [&](std::ostream& os) {
+    for (const std::string& k : kept) os << k << "\n";
+  });
+  return done;
+}
+
+MvblProgressWriter::MvblProgressWriter(const std::string& path, const nlohmann::json& header,
+                                       bool append)
+    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
+  if (!append) out_ << header.dump() << "\n";
+  if (!out_) throw Error(path + ": cannot write the progress file");
+}
+
+void MvblProgressWriter::Write(const MvblProgressFrame& frame) {
+  out_ << FrameToJson(frame).dump() << "\n" << std::flush;
+  if (!out_) throw Error(path_ + ": cannot write the progress file");
+}
+
+void MvblProgressWriter::Remove() {
+  out_.close();
+  std::filesystem::remove(path_);
+}
+
+}  // namespace deepcap
