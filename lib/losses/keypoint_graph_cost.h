@@ -5,7 +5,7 @@
 // 2 per camera, zero for missing detections (sigma < 0.4). (S_g, s_g) is the node's skinning
 // transform at the FrameState's pose (fixed in the deformation stage), world_from_model
 // included. lambda_m is read through its pointer at every evaluation (so it can change in place).
-// Parameter blocks: A_g, T_g (3 each). Autodiff (fixed-size blocks, 2C residuals).
+// Parameter blocks: A_g, T_g (3 each). Analytic Jacobians; no allocation once a thread is warm.
 // With `with_pose` (the joint refinement): blocks A_g, T_g, the DOFs, t; analytic Jacobians, the
 // DOF one from the FrameState's node skinning derivatives (ModelNeeds::pose_derivatives), so the
 // DOF block must be the state's own storage, as in a FrameEnergy; t is read from its block.

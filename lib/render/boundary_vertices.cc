@@ -52,6 +52,8 @@ void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const c
 
 void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
                           const CoverageBox& coverage, std::vector<int>* boundary) {
+  if (projected.size() != coverage.num_projected())
+    throw Error("FindBoundaryVertices: the projections must be those the CoverageBox rendered");
   const size_t first = boundary->size();
   const cv::Rect& box = coverage.box();
   if (box.empty()) return;  // then no drawable vertex, so none in the image

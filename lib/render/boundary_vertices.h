@@ -23,6 +23,7 @@ void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const c
 // The same vertices, appended in the same (increasing) order, from a CoverageBox's coverage: as
 // FindBoundaryVertices on the full image that CoverageBox::CopyTo gives, but it reads only the box
 // (the frame stands for the pixels outside the image) and does not branch on the window.
+// `projected` must be the projections `coverage` last rendered (their count is checked).
 void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
                           const CoverageBox& coverage, std::vector<int>* boundary);
 

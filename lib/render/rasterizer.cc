@@ -5,9 +5,14 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <cstdlib>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define DEEPCAP_RASTER_AVX2 1
 #endif
 
 namespace deepcap {
@@ -217,8 +222,8 @@ constexpr int kMaxBlock = 16;
 // along the row and sy[k] down. Pixels past the triangle's box fail the test (the triangle lies
 // within its vertices' box), but the block may extend past the image (into CoverageBox's padding).
 template <int kWidth>
-void FillBlockRows(uchar* row, size_t stride, int rows, const int32_t e[3], const int32_t sx[3],
-                   const int32_t sy[3]) {
+void FillBlockRows(uchar* row, size_t stride, int rows, const int32_t* e, const int32_t* sx,
+                   const int32_t* sy) {
 #if defined(__SSE2__)
   constexpr int kQuarters = kWidth / 4;
   __m128i v[3][kQuarters], down[3];
@@ -267,6 +272,184 @@ void FillBlockRows(uchar* row, size_t stride, int rows, const int32_t e[3], cons
     for (int k = 0; k < 3; ++k) start[k] += sy[k];
   }
 #endif
+}
+
+#if defined(DEEPCAP_RASTER_AVX2)
+// The same test with 8 lanes (AVX2, chosen at run time): the OR's sign bits as a bit mask,
+// expanded to bytes by a table (little-endian, as on every x86: byte b of a word is pixel b).
+struct ByteMasks {
+  uint64_t of8[256];
+  uint32_t of4[16];
+  constexpr ByteMasks() : of8(), of4() {
+    for (int m = 0; m < 256; ++m)
+      for (int b = 0; b < 8; ++b)
+        if (m & (1 << b)) of8[m] |= uint64_t{255} << (8 * b);
+    for (int m = 0; m < 16; ++m)
+      for (int b = 0; b < 4; ++b)
+        if (m & (1 << b)) of4[m] |= uint32_t{255} << (8 * b);
+  }
+};
+constexpr ByteMasks kByteMasks;
+
+inline void OrBytes8(uchar* p, uint64_t bytes) {
+  uint64_t old;
+  std::memcpy(&old, p, 8);
+  old |= bytes;
+  std::memcpy(p, &old, 8);
+}
+
+inline void OrBytes4(uchar* p, uint32_t bytes) {
+  uint32_t old;
+  std::memcpy(&old, p, 4);
+  old |= bytes;
+  std::memcpy(p, &old, 4);
+}
+
+__attribute__((target("avx2"))) inline int InsideMask(__m256i a, __m256i b, __m256i c) {
+  return ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(a, b), c))) &
+         0xFF;
+}
+
+// Width 4 takes two rows per vector (lanes 0-3 row r, 4-7 row r + 1): an odd count also tests
+// the row past the last, which lies outside the triangle's box or in the frame (its pixels keep
+// their values or hold 255), within the int32 bound.
+template <int kWidth>
+__attribute__((target("avx2"))) inline void FillRowsAvx2(uchar* row, size_t stride, int rows,
+                                                         const int32_t* e, const int32_t* sx,
+                                                         const int32_t* sy) {
+  if constexpr (kWidth == 4) {
+    const __m256i column = _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3);
+    const __m256i second = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+    __m256i v[3], down[3];
+    for (int k = 0; k < 3; ++k) {
+      v[k] = _mm256_add_epi32(
+          _mm256_set1_epi32(e[k]),
+          _mm256_add_epi32(_mm256_mullo_epi32(column, _mm256_set1_epi32(sx[k])),
+                           _mm256_mullo_epi32(second, _mm256_set1_epi32(sy[k]))));
+      down[k] = _mm256_set1_epi32(2 * sy[k]);
+    }
+    for (int r = 0; r < rows; r += 2, row += 2 * stride) {
+      const int m = InsideMask(v[0], v[1], v[2]);
+      OrBytes4(row, kByteMasks.of4[m & 15]);
+      OrBytes4(row + stride, kByteMasks.of4[m >> 4]);
+      for (int k = 0; k < 3; ++k) v[k] = _mm256_add_epi32(v[k], down[k]);
+    }
+  } else {
+    constexpr int kVectors = kWidth / 8;
+    const __m256i column = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    __m256i v[kVectors][3], down[3];
+    for (int k = 0; k < 3; ++k) {
+      v[0][k] = _mm256_add_epi32(_mm256_set1_epi32(e[k]),
+                                 _mm256_mullo_epi32(column, _mm256_set1_epi32(sx[k])));
+      if constexpr (kVectors == 2) v[1][k] = _mm256_add_epi32(v[0][k], _mm256_set1_epi32(8 * sx[k]));
+      down[k] = _mm256_set1_epi32(sy[k]);
+    }
+    for (int r = 0; r < rows; ++r, row += stride) {
+      for (int q = 0; q < kVectors; ++q) {
+        OrBytes8(row + 8 * q, kByteMasks.of8[InsideMask(v[q][0], v[q][1], v[q][2])]);
+        for (int k = 0; k < 3; ++k) v[q][k] = _mm256_add_epi32(v[q][k], down[k]);
+      }
+    }
+  }
+}
+#endif
+
+// What CoverageBox's passes share: the snapped vertices and the framed buffer.
+struct BoxTarget {
+  const int32_t* snapped;  // x, y per vertex
+  uchar* data;             // image pixel (x, y) at data[(y - y0 + 1) * stride + x - x0 + 1]
+  size_t stride;
+  int x0, y0;  // the box's corner
+  int width, height;
+
+  uchar* At(int x, int y) const {
+    return data + static_cast<size_t>(y - y0 + 1) * stride + static_cast<size_t>(x - x0 + 1);
+  }
+};
+
+// The first pixel row, the row count and the biased edge functions of a small triangle (one that
+// the classification pass kept), as int32 relative to its first pixel centre: E_k as in
+// SetUpTriangle minus the top-left bias.
+struct SmallTriangle {
+  uchar* row;
+  int rows;
+  int32_t e[3], sx[3], sy[3];
+};
+
+inline void SetUpSmall(const BoxTarget& target, const Eigen::Vector3i& f, SmallTriangle* t) {
+  const int32_t* s = target.snapped;
+  int32_t vx[3] = {s[2 * f[0]], s[2 * f[1]], s[2 * f[2]]};
+  int32_t vy[3] = {s[2 * f[0] + 1], s[2 * f[1] + 1], s[2 * f[2] + 1]};
+  const int32_t min_sx = std::min({vx[0], vx[1], vx[2]});
+  const int32_t min_sy = std::min({vy[0], vy[1], vy[2]}), max_sy = std::max({vy[0], vy[1], vy[2]});
+  const int x_begin = (std::max(min_sx, 0) + 255) >> 8;
+  const int y_begin = (std::max(min_sy, 0) + 255) >> 8;
+  const int y_end = std::min(target.height, (max_sy >> 8) + 1);
+  const int32_t area2 = (vx[1] - vx[0]) * (vy[2] - vy[0]) - (vy[1] - vy[0]) * (vx[2] - vx[0]);
+  // Orient counter-clockwise in the image (E_k > 0 inside), without a branch.
+  const int32_t swap = -static_cast<int32_t>(area2 < 0);
+  const int32_t dx12 = (vx[1] ^ vx[2]) & swap, dy12 = (vy[1] ^ vy[2]) & swap;
+  vx[1] ^= dx12;
+  vx[2] ^= dx12;
+  vy[1] ^= dy12;
+  vy[2] ^= dy12;
+  const int32_t origin_x = x_begin * 256, origin_y = y_begin * 256;
+  for (int k = 0; k < 3; ++k) {
+    vx[k] -= origin_x;
+    vy[k] -= origin_y;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const int32_t dx = vx[b] - vx[a], dy = vy[b] - vy[a];
+    const int32_t top_left = (dy < 0) | ((dy == 0) & (dx > 0));
+    t->e[k] = dy * vx[a] - dx * vy[a] - 1 + top_left;
+    t->sx[k] = -dy * 256;
+    t->sy[k] = dx * 256;
+  }
+  t->row = target.At(x_begin, y_begin);
+  t->rows = y_end - y_begin;
+}
+
+template <int kWidth>
+void DrawSmall(const BoxTarget& target, const Eigen::Vector3i* faces, const int* list, int count) {
+  SmallTriangle t;
+  for (int i = 0; i < count; ++i) {
+    SetUpSmall(target, faces[list[i]], &t);
+    FillBlockRows<kWidth>(t.row, target.stride, t.rows, t.e, t.sx, t.sy);
+  }
+}
+
+#if defined(DEEPCAP_RASTER_AVX2)
+template <int kWidth>
+__attribute__((target("avx2"))) void DrawSmallAvx2(const BoxTarget& target,
+                                                   const Eigen::Vector3i* faces, const int* list,
+                                                   int count) {
+  SmallTriangle t;
+  for (int i = 0; i < count; ++i) {
+    SetUpSmall(target, faces[list[i]], &t);
+    FillRowsAvx2<kWidth>(t.row, target.stride, t.rows, t.e, t.sx, t.sy);
+  }
+}
+#endif
+
+using DrawSmallFn = void (*)(const BoxTarget&, const Eigen::Vector3i*, const int*, int);
+
+// Small triangles of widths 4, 8 and 16, for this processor.
+struct SmallDrawers {
+  DrawSmallFn width[3];
+};
+
+SmallDrawers ChooseSmallDrawers() {
+#if defined(DEEPCAP_RASTER_AVX2)
+  if (__builtin_cpu_supports("avx2"))
+    return {{DrawSmallAvx2<4>, DrawSmallAvx2<8>, DrawSmallAvx2<16>}};
+#endif
+  return {{DrawSmall<4>, DrawSmall<8>, DrawSmall<16>}};
+}
+
+const SmallDrawers& Drawers() {
+  static const SmallDrawers drawers = ChooseSmallDrawers();
+  return drawers;
 }
 
 cv::Vec3f SampleBilinear(const cv::Mat& image, double col, double row) {
@@ -319,15 +502,16 @@ void Rasterizer::RenderCoverage(const Camera& camera, const std::vector<Eigen::V
 }
 
 void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
-                         const std::vector<Eigen::Vector2d>& projected) {
+                         const std::vector<Eigen::Vector2d>& projected, bool closed_surface) {
   const int width = width_ = camera.width, height = height_ = camera.height;
   // Snap once per vertex (RenderCoverage snaps per face corner, to the same values) and take the
   // box of the drawable vertices: every pixel a triangle covers and every vertex inside the image
   // is one of them.
-  const size_t n = projected.size();
+  const size_t n = num_projected_ = projected.size();
   snapped_.resize(2 * n);
   double min_x = kMaxPixelCoordinate, max_x = -kMaxPixelCoordinate;
   double min_y = kMaxPixelCoordinate, max_y = -kMaxPixelCoordinate;
+  bool all_drawable = true;
   for (size_t i = 0; i < n; ++i) {
     const double x = projected[i][0], y = projected[i][1];
     if (std::abs(x) < kMaxPixelCoordinate && std::abs(y) < kMaxPixelCoordinate) {  // NaN fails
@@ -339,8 +523,16 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
       max_y = std::max(max_y, y);
     } else {
       snapped_[2 * i] = snapped_[2 * i + 1] = kNotDrawable;
+      all_drawable = false;
     }
   }
+  // On a closed surface every pixel centre that some drawn triangle covers is covered by
+  // triangles of both orientations: by the fill rule's exact test, a pixel is covered when the
+  // point moved from its centre by (e, e^2), e infinitesimal, lies strictly inside; that point is
+  // on no edge, and the winding numbers of all triangle outlines around it sum to zero, since
+  // each directed edge cancels its reverse. That needs every triangle drawn, so every vertex
+  // drawable; then only triangles of positive area in the image are drawn.
+  const bool cull = closed_surface && all_drawable;
   box_ = cv::Rect();
   if (min_x <= max_x) {
     const int x0 = std::max(0, static_cast<int>(std::floor(min_x)) - 2);
@@ -362,65 +554,58 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
     data[r * stride_] = 255;
     data[r * stride_ + framed_width - 1] = 255;
   }
-  if (box_.empty()) return;
+  if (box_.empty() || getenv("P0")) return;
 
-  // Image pixel (x, y) is data[(y - box.y + 1) * stride + x - box.x + 1].
-  const size_t stride = stride_;
-  auto at = [&](int x, int y) {
-    return data + static_cast<size_t>(y - box_.y + 1) * stride + static_cast<size_t>(x - box_.x + 1);
-  };
+  // Pass 1, without a branch that depends on the triangle: the faces worth drawing, by kind (small
+  // ones by the block width they need, then large ones). Branches on the orientation or on the
+  // size would be mispredicted about every other triangle.
+  const int num_faces = static_cast<int>(faces.size());
+  lists_.resize(4 * static_cast<size_t>(num_faces));
+  int* list[4];
+  int count[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 4; ++k) list[k] = lists_.data() + k * static_cast<size_t>(num_faces);
   const int32_t* snapped = snapped_.data();
-  Triangle t;
-  for (const Eigen::Vector3i& f : faces) {
+  for (int i = 0; i < num_faces; ++i) {
+    const Eigen::Vector3i& f = faces[i];
     int32_t vx[3] = {snapped[2 * f[0]], snapped[2 * f[1]], snapped[2 * f[2]]};
-    if ((vx[0] == kNotDrawable) | (vx[1] == kNotDrawable) | (vx[2] == kNotDrawable)) continue;
     int32_t vy[3] = {snapped[2 * f[0] + 1], snapped[2 * f[1] + 1], snapped[2 * f[2] + 1]};
+    const bool drawable =
+        (vx[0] != kNotDrawable) & (vx[1] != kNotDrawable) & (vx[2] != kNotDrawable);
+    for (int k = 0; k < 3; ++k) {  // keeps the arithmetic below defined; the face is dropped
+      vx[k] = drawable ? vx[k] : 0;
+      vy[k] = drawable ? vy[k] : 0;
+    }
     const int32_t min_sx = std::min({vx[0], vx[1], vx[2]}), max_sx = std::max({vx[0], vx[1], vx[2]});
     const int32_t min_sy = std::min({vy[0], vy[1], vy[2]}), max_sy = std::max({vy[0], vy[1], vy[2]});
-    if (max_sx < 0 || max_sy < 0) continue;  // left of or above the image
-    // Pixel centres of the vertices' box (ceil and floor of a division by 256), clipped; the
-    // shifts only see non-negative values.
+    // Pixel centres of the vertices' box: ceil and floor of a division by 256, clipped (an
+    // arithmetic shift floors negative values too).
     const int x_begin = (std::max(min_sx, 0) + 255) >> 8, x_end = std::min(width, (max_sx >> 8) + 1);
     const int y_begin = (std::max(min_sy, 0) + 255) >> 8, y_end = std::min(height, (max_sy >> 8) + 1);
-    if (x_begin >= x_end || y_begin >= y_end) continue;
-    if (max_sx - min_sx >= kSmallExtent || max_sy - min_sy >= kSmallExtent ||
-        x_end - x_begin > kMaxBlock) {
-      // Large: the scan-line walker of RenderCoverage (64-bit, exact).
-      if (!SetUpTriangle(projected[f[0]], projected[f[1]], projected[f[2]], width, height, &t))
-        continue;
-      ScanTriangle(t, [&](int y, int x0, int x1) { FillSpan(at(x0, y), 0, x1 - x0); });
+    // As SetUpTriangle's (snapped coordinates differ by less than 2^29).
+    const int64_t area2 = int64_t{vx[1] - vx[0]} * (vy[2] - vy[0]) -
+                          int64_t{vy[1] - vy[0]} * (vx[2] - vx[0]);
+    const bool keep = drawable & (x_begin < x_end) & (y_begin < y_end) & (area2 != 0) &
+                      !(cull & (area2 < 0));
+    const int columns = x_end - x_begin;
+    const bool large = (max_sx - min_sx >= kSmallExtent) | (max_sy - min_sy >= kSmallExtent) |
+                       (columns > kMaxBlock);
+    const int kind = large ? 3 : (columns > 4) + (columns > 8);
+    list[kind][count[kind]] = i;
+    count[kind] += keep;
+  }
+
+  // Pass 2: small triangles in blocks, then large ones with the scan-line walker of
+  // RenderCoverage (64-bit, exact).
+  const BoxTarget target{snapped, data, stride_, box_.x, box_.y, width, height};
+  const SmallDrawers& drawers = Drawers();
+  if (getenv("P1")) { data[1] = count[0] + count[1]; return; }
+  for (int k = 0; k < 3; ++k) drawers.width[k](target, faces.data(), list[k], count[k]);
+  Triangle t;
+  for (int i = 0; i < count[3]; ++i) {
+    const Eigen::Vector3i& f = faces[list[3][i]];
+    if (!SetUpTriangle(projected[f[0]], projected[f[1]], projected[f[2]], width, height, &t))
       continue;
-    }
-    const int32_t area2 = (vx[1] - vx[0]) * (vy[2] - vy[0]) - (vy[1] - vy[0]) * (vx[2] - vx[0]);
-    if (area2 == 0) continue;
-    if (area2 < 0) {
-      std::swap(vx[1], vx[2]);
-      std::swap(vy[1], vy[2]);
-    }
-    const int32_t origin_x = x_begin * 256, origin_y = y_begin * 256;
-    for (int k = 0; k < 3; ++k) {
-      vx[k] -= origin_x;
-      vy[k] -= origin_y;
-    }
-    // E_k as in SetUpTriangle, relative to the first pixel centre, minus the top-left bias.
-    int32_t e[3], sx[3], sy[3];
-    for (int k = 0; k < 3; ++k) {
-      const int a = (k + 1) % 3, b = (k + 2) % 3;
-      const int32_t dx = vx[b] - vx[a], dy = vy[b] - vy[a];
-      const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-      e[k] = dy * vx[a] - dx * vy[a] - (top_left ? 0 : 1);
-      sx[k] = -dy * 256;
-      sy[k] = dx * 256;
-    }
-    uchar* row = at(x_begin, y_begin);
-    const int rows = y_end - y_begin, columns = x_end - x_begin;
-    if (columns <= 4) {
-      FillBlockRows<4>(row, stride, rows, e, sx, sy);
-    } else if (columns <= 8) {
-      FillBlockRows<8>(row, stride, rows, e, sx, sy);
-    } else {
-      FillBlockRows<16>(row, stride, rows, e, sx, sy);
-    }
+    ScanTriangle(t, [&](int y, int x0, int x1) { FillSpan(target.At(x0, y), 0, x1 - x0); });
   }
 }
 

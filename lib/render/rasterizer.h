@@ -90,9 +90,13 @@ class Rasterizer {
 class CoverageBox {
  public:
   // Face indices must be valid for `projected` (not checked: hot path); triangles with a
-  // non-finite projected vertex are skipped, as in RenderCoverage.
+  // non-finite projected vertex are skipped, as in RenderCoverage. `closed_surface` says that the
+  // faces form closed, consistently oriented surfaces (IsClosedSurface; not checked here): then,
+  // when every projection is finite and within 2^20 px, only the triangles that keep their
+  // orientation in the image are drawn, which covers exactly the same pixels (proof in the
+  // source) in about half the time.
   void Render(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
-              const std::vector<Eigen::Vector2d>& projected);
+              const std::vector<Eigen::Vector2d>& projected, bool closed_surface = false);
 
   int width() const { return width_; }  // of the image of the last Render
   int height() const { return height_; }
@@ -106,13 +110,17 @@ class CoverageBox {
   // bytes, box().height + 2 of them, each readable for box().width + 2 + 16 bytes.
   const uchar* framed() const { return buffer_.data(); }
   size_t stride() const { return stride_; }
+  // How many projections the last Render was given.
+  size_t num_projected() const { return num_projected_; }
 
  private:
   int width_ = 0, height_ = 0;
+  size_t num_projected_ = 0;
   cv::Rect box_;
   size_t stride_ = 0;
   std::vector<uchar> buffer_;
   std::vector<int32_t> snapped_;  // per vertex x, y in 1/256 px; INT32_MIN when not drawable
+  std::vector<int> lists_;        // faces to draw, by kind
 };
 
 // Projects world points with the camera (distortion included). Points with camera z <= near_mm

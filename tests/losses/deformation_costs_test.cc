@@ -7,9 +7,7 @@
 #include <random>
 #include <thread>
 
-#include "io/character_io.h"
-#include "io/mesh_io.h"
-#include "io/skeletool_motion.h"
+#include "losses/ddc_frame_scene.h"
 #include "losses/arap_cost.h"
 #include "losses/frame_energy.h"
 #include "losses/keypoint_graph_cost.h"
@@ -26,22 +24,12 @@ constexpr double kHalf = 0.5;  // a landmark weight lambda
 class DeformationCostsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!std::filesystem::exists(testing::DdcPath("ddc.character"))) return;
-    character_ = new Character(LoadCharacter(testing::DdcPath("ddc.character")));
-    graph_ = new EmbeddedGraph(BuildEmbeddedGraphFromGraphMesh(
-        character_->mesh, ReadObj(testing::DdcPath("ddc_graph.obj")), character_->vertex_rigidity,
-        LandmarkRestPositions(*character_)));
-    const Motion motion = ReadSkeletoolMotion(
-        testing::DdcPath("skeletoolToGTPose/poseAngles.motion"), character_->skeleton.NumDofs());
-    pose_ = new Eigen::VectorXd(motion.frames[500]);
-    // Aim the ring at the posed body.
-    FrameState probe(*character_, graph_, Rig());
-    probe.parameters().dofs() = *pose_;
-    probe.Update();
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& v : probe.vertices_in_world()) centre += v;
-    centre /= probe.vertices_in_world().size();
-    rig_ = new Rig(testing::MakeRingRig(centre));
+    scene_ = testing::DdcFrameScene::Get();
+    if (!scene_) return;
+    character_ = scene_->character.get();
+    graph_ = scene_->graph.get();
+    pose_ = &scene_->pose;
+    rig_ = scene_->rig.get();
   }
   void SetUp() override {
     if (!character_) GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
@@ -49,23 +37,7 @@ class DeformationCostsTest : public ::testing::Test {
 
   // Observations of the model at `truth` (masks, detections), with masks shifted by `shift_px`.
   FrameObservations Observe(FrameState* truth, double shift_px = 0.0) const {
-    truth->Update();
-    FrameObservations observations;
-    Rasterizer rasterizer;
-    for (int c = 0; c < rig_->Size(); ++c) {
-      std::vector<Eigen::Vector2d> projected = truth->projected(c);
-      for (Eigen::Vector2d& p : projected) p.x() += shift_px;
-      cv::Mat coverage;
-      rasterizer.RenderCoverage(rig_->cameras[c], character_->mesh.faces, projected, &coverage);
-      observations.distance_fields.emplace_back(coverage);
-      std::vector<Eigen::Vector3d> keypoints;
-      for (const Eigen::Vector3d& l : truth->landmarks_in_world()) {
-        const Eigen::Vector2d p = rig_->cameras[c].Project(l);
-        keypoints.emplace_back(p.x() + shift_px, p.y(), 0.9);
-      }
-      observations.keypoints.push_back(keypoints);
-    }
-    return observations;
+    return scene_->Observe(truth, shift_px);
   }
 
   // A silhouette functor's parameter blocks for a vertex: A_k, T_k of its nodes.
@@ -92,16 +64,18 @@ class DeformationCostsTest : public ::testing::Test {
     for (double& t : state->parameters().node_translation()) t = mm * n(*rng);
   }
 
-  static Character* character_;
-  static EmbeddedGraph* graph_;
-  static Eigen::VectorXd* pose_;
-  static Rig* rig_;
+  static const testing::DdcFrameScene* scene_;
+  static const Character* character_;
+  static const EmbeddedGraph* graph_;
+  static const Eigen::VectorXd* pose_;
+  static const Rig* rig_;
 };
 
-Character* DeformationCostsTest::character_ = nullptr;
-EmbeddedGraph* DeformationCostsTest::graph_ = nullptr;
-Eigen::VectorXd* DeformationCostsTest::pose_ = nullptr;
-Rig* DeformationCostsTest::rig_ = nullptr;
+const testing::DdcFrameScene* DeformationCostsTest::scene_ = nullptr;
+const Character* DeformationCostsTest::character_ = nullptr;
+const EmbeddedGraph* DeformationCostsTest::graph_ = nullptr;
+const Eigen::VectorXd* DeformationCostsTest::pose_ = nullptr;
+const Rig* DeformationCostsTest::rig_ = nullptr;
 
 // A_0..A_{K-1}, T_0..T_{K-1}: the blocks of a gradient over kDeformationGroups, in its order.
 std::vector<double*> DeformationBlocks(FrameEnergy* energy) {

@@ -14,36 +14,16 @@
 
 #include "core/error.h"
 #include "io/character_io.h"
+#include "losses/allocation_counter.h"
 #include "losses/keypoint_scene.h"
 #include "test_data.h"
 
-#ifdef __GLIBC__
-// Counts heap allocations (operator new and Eigen both end in malloc) while enabled, to check
-// that Evaluate does not allocate once its thread's scratch is warm.
-namespace {
-std::atomic<bool> count_allocations{false};
-std::atomic<long> allocations{0};
-}  // namespace
-extern "C" void* __libc_malloc(size_t size);
-extern "C" void* __libc_calloc(size_t count, size_t size);
-extern "C" void* __libc_realloc(void* pointer, size_t size);
-extern "C" void* malloc(size_t size) {
-  if (count_allocations.load(std::memory_order_relaxed)) ++allocations;
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(size_t count, size_t size) {
-  if (count_allocations.load(std::memory_order_relaxed)) ++allocations;
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, size_t size) {
-  if (count_allocations.load(std::memory_order_relaxed)) ++allocations;
-  return __libc_realloc(pointer, size);
-}
-#endif
 
 namespace deepcap {
 namespace {
 
+using testing::allocations;
+using testing::count_allocations;
 using testing::Detect;
 using testing::PosedLandmarks;
 using testing::RandomPose;
