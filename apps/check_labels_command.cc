@@ -3,9 +3,6 @@
 // outlier detections, left/right swaps, missing persons, disagreeing masks, miscalibrated
 // cameras. Prints a table per camera and writes the flags per camera and frame.
 #include <cstdio>
-#include <cstdlib>
-
-#include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
 #include "core/frame_selection.h"
@@ -14,6 +11,7 @@
 #include "io/sequence.h"
 #include "solve/frame_observations_io.h"
 #include "solve/label_check.h"
+#include "solve/label_report.h"
 
 DECLARE_string(dataset);
 DECLARE_string(cameras);
@@ -43,39 +41,8 @@ int RunCheckLabels() {
   FitLabelCheckFrames(character, sequence.rig(), &frames);
   const LabelReport report = CheckLabels(character, sequence.rig(), frames, LabelCheckOptions());
 
-  nlohmann::json json;
-  json["frames"] = report.frames;
-  json["cameras"] = nlohmann::json::object();
-  std::printf("%-10s %9s %7s %8s %10s %12s %s\n", "camera", "outliers", "swaps", "missing",
-              "bad masks", "bias (px)", "calibration");
-  for (size_t c = 0; c < report.cameras.size(); ++c) {
-    nlohmann::json camera;
-    int outliers = 0, swaps = 0, missing = 0, masks = 0;
-    for (size_t f = 0; f < report.frames.size(); ++f) {
-      const CameraFrameLabels& item = report.items[c][f];
-      nlohmann::json entry;
-      for (int m : item.outlier_landmarks)
-        entry["outliers"].push_back(character.landmarks.landmarks[m].name);
-      for (const auto& [l, r] : item.swapped_pairs)
-        entry["swaps"].push_back(
-            {character.landmarks.landmarks[l].name, character.landmarks.landmarks[r].name});
-      entry["missing_person"] = item.missing_person;
-      entry["mask_iou"] = item.mask_iou;
-      entry["mask_disagrees"] = item.mask_disagrees;
-      camera["frames"][std::to_string(report.frames[f])] = entry;
-      outliers += item.outlier_landmarks.size();
-      swaps += item.swapped_pairs.size();
-      missing += item.missing_person;
-      masks += item.mask_disagrees;
-    }
-    camera["bias_px"] = {report.camera_bias_px[c].x(), report.camera_bias_px[c].y()};
-    camera["miscalibrated"] = static_cast<bool>(report.camera_miscalibrated[c]);
-    json["cameras"][report.cameras[c]] = camera;
-    std::printf("%-10s %9d %7d %8d %10d %12.1f %s\n", report.cameras[c].c_str(), outliers, swaps,
-                missing, masks, report.camera_bias_px[c].norm(),
-                report.camera_miscalibrated[c] ? "OFF" : "ok");
-  }
-  WriteJsonFile(FLAGS_out, json);
+  std::printf("%s", FormatLabelTable(report).c_str());
+  WriteJsonFile(FLAGS_out, LabelReportToJson(report, character.landmarks));
   return 0;
 }
 

@@ -1,30 +1,50 @@
 #include "losses/arap_cost.h"
 
-#include <ceres/autodiff_cost_function.h>
+#include <ceres/sized_cost_function.h>
 
 #include "core/rotation.h"
 
 namespace deepcap {
 namespace {
 
-struct ArapResidual {
-  Eigen::Vector3d g_k, g_l;
+// d = R(A_k)(G_l - G_k) + G_k + T_k - (G_l + T_l); analytic Jacobians (the blocks are many: two
+// per graph edge, so autodiff's Jets cost a noticeable share of a training sample).
+class ArapCost final : public ceres::SizedCostFunction<3, 3, 3, 3> {
+ public:
+  ArapCost(const Eigen::Vector3d& g_k, const Eigen::Vector3d& g_l) : edge_(g_l - g_k) {}
 
-  template <typename T>
-  bool operator()(const T* euler_k, const T* translation_k, const T* translation_l,
-                  T* residual) const {
-    const Vector3<T> d =
-        EulerZYXToRotationMatrix(euler_k) * (g_l - g_k).cast<T>() + g_k.cast<T>() - g_l.cast<T>();
-    for (int c = 0; c < 3; ++c) residual[c] = d[c] + translation_k[c] - translation_l[c];
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const Eigen::Map<const Eigen::Vector3d> t_k(parameters[1]), t_l(parameters[2]);
+    Eigen::Map<Eigen::Vector3d> d(residuals);
+    d = EulerZYXToRotationMatrix(parameters[0]) * edge_ - edge_ + t_k - t_l;
+    if (!jacobians) return true;
+    using Block = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+    if (jacobians[0]) {
+      Eigen::Matrix3d derivatives[3];
+      EulerZYXDerivatives(parameters[0], derivatives);
+      Block j(jacobians[0]);
+      for (int a = 0; a < 3; ++a) j.col(a) = derivatives[a] * edge_;
+    }
+    if (jacobians[1]) {
+      Block j(jacobians[1]);
+      j.setIdentity();
+    }
+    if (jacobians[2]) {
+      Block j(jacobians[2]);
+      j = -Eigen::Matrix3d::Identity();
+    }
     return true;
   }
+
+ private:
+  const Eigen::Vector3d edge_;  // G_l - G_k
 };
 
 }  // namespace
 
 std::unique_ptr<ceres::CostFunction> MakeArapCost(const EmbeddedGraph& graph, int k, int l) {
-  return std::make_unique<ceres::AutoDiffCostFunction<ArapResidual, 3, 3, 3, 3>>(
-      new ArapResidual{graph.node_position[k], graph.node_position[l]});
+  return std::make_unique<ArapCost>(graph.node_position[k], graph.node_position[l]);
 }
 
 std::unique_ptr<ceres::LossFunction> MakeArapLoss(double weight, double u_kl,

@@ -3,7 +3,7 @@
 // The paper's L1 norm ||d_kl||_1 is realised by the smooth robust loss MakeArapLoss (Ceres
 // SoftLOneLoss, ~2 a ||d|| for ||d|| >> a), scaled by weight * u_kl. Sum over both directions
 // of every edge, as the paper's sum over k and l in N(k).
-// Parameter blocks: A_k, T_k, T_l (3 each). Autodiff.
+// Parameter blocks: A_k, T_k, T_l (3 each). Analytic Jacobians.
 #pragma once
 
 #include <ceres/cost_function.h>

@@ -35,8 +35,9 @@ struct LossLayout {
   // global alignment layer and L_kp depends on the DOFs alone (PoseNet training).
   KeypointTranslation keypoint_translation = KeypointTranslation::kTranslationBlock;
   // Residual rows per silhouette block: 0 = one per camera (times 4 with data-to-model), else the
-  // compact layout of SilhouetteCost (same cost and gradient, far fewer zero rows to factor).
-  int silhouette_rows = 0;
+  // compact layout of SilhouetteCost (same cost and gradient, far fewer zero rows to factor and
+  // to fill): a DDC vertex is a boundary vertex in at most 4 of 14 cameras 90% of the time.
+  int silhouette_rows = 4;
   // Joint refinement: the silhouette and keypoint-graph blocks also take the DOFs and t, with
   // the pose derivatives of the node skinning.
   bool couple_pose = false;

@@ -95,6 +95,17 @@ void ComputeBoundaryVertices(const Camera& camera, const std::vector<Eigen::Vect
   FindBoundaryVertices(projected, *scratch, boundary);
 }
 
+BoundaryVertexFinder::BoundaryVertexFinder(const std::vector<Eigen::Vector3i>& faces)
+    : faces_(faces), surface_(faces) {}
+
+void BoundaryVertexFinder::Find(const Camera& camera,
+                                const std::vector<Eigen::Vector2d>& projected,
+                                std::vector<int>* boundary) {
+  coverage_.Render(camera, faces_, projected, &surface_);
+  boundary->clear();
+  FindBoundaryVertices(projected, coverage_, boundary);
+}
+
 void FindVisibleBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
                                  const std::vector<double>& vertex_depth, const cv::Mat& coverage,
                                  const cv::Mat& depth, double depth_tolerance_mm,

@@ -27,15 +27,39 @@ void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected, const c
 void FindBoundaryVertices(const std::vector<Eigen::Vector2d>& projected,
                           const CoverageBox& coverage, std::vector<int>* boundary);
 
-// The boundary vertex set B_c of a mesh in one camera, fast: CoverageBox::Render, then the
-// FindBoundaryVertices above. `boundary` is replaced (not appended to) by exactly the vertices
-// that RenderCoverage followed by FindBoundaryVertices give; `scratch` keeps the box's coverage
-// (scratch->coverage(), scratch->box()) until its next use. Keep one scratch per thread; it may
-// serve every camera in turn. No heap allocation once `scratch` and `boundary` have been sized
-// by a first call with as large a box and as many vertices.
+// The boundary vertex set B_c of a mesh in one camera, fast: CoverageBox::Render (triangles), then
+// the FindBoundaryVertices above. `boundary` is replaced (not appended to) by exactly the
+// vertices that RenderCoverage followed by FindBoundaryVertices give; `scratch` keeps the box's
+// coverage (scratch->coverage(), scratch->box()) until its next use. One scratch may serve every
+// camera in turn (one per thread). No heap allocation once `scratch` and `boundary` have been
+// sized by a call with as large a box and as many vertices.
 void ComputeBoundaryVertices(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
                              const std::vector<Eigen::Vector2d>& projected, CoverageBox* scratch,
                              std::vector<int>* boundary);
+
+// The same for one mesh topology, faster on closed surfaces (the DDC template is one): built
+// once per mesh (copies the faces and pairs their edges, ClosedSurface), then Find per camera and
+// evaluation. Find takes CoverageBox's contour path whenever the faces are closed and every
+// projection is finite (no vertex behind the camera), else the triangle path; the vertices are
+// exactly those of RenderCoverage + FindBoundaryVertices either way. Not thread-safe (one finder
+// per thread); no heap allocation once warmed up as ComputeBoundaryVertices.
+class BoundaryVertexFinder {
+ public:
+  explicit BoundaryVertexFinder(const std::vector<Eigen::Vector3i>& faces);
+
+  // `projected`: one pixel per mesh vertex (ProjectPoints; NaN behind the camera).
+  void Find(const Camera& camera, const std::vector<Eigen::Vector2d>& projected,
+            std::vector<int>* boundary);
+
+  bool closed_surface() const { return surface_.closed(); }
+  // The coverage of the last Find (its box, contour or triangle path, full image by CopyTo).
+  const CoverageBox& coverage() const { return coverage_; }
+
+ private:
+  std::vector<Eigen::Vector3i> faces_;
+  ClosedSurface surface_;
+  CoverageBox coverage_;
+};
 
 // Depth-aware: also requires camera depth of the vertex within `depth_tolerance_mm` of `depth`
 // (CV_32F) at one of the window's covered pixels.

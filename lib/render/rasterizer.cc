@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <cstdlib>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -14,6 +13,8 @@
 #include <immintrin.h>
 #define DEEPCAP_RASTER_AVX2 1
 #endif
+
+#include "core/error.h"
 
 namespace deepcap {
 namespace {
@@ -502,7 +503,10 @@ void Rasterizer::RenderCoverage(const Camera& camera, const std::vector<Eigen::V
 }
 
 void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
-                         const std::vector<Eigen::Vector2d>& projected, bool closed_surface) {
+                         const std::vector<Eigen::Vector2d>& projected,
+                         const ClosedSurface* surface) {
+  if (surface != nullptr && surface->num_faces() != faces.size())
+    throw Error("CoverageBox::Render: the ClosedSurface was built from other faces");
   const int width = width_ = camera.width, height = height_ = camera.height;
   // Snap once per vertex (RenderCoverage snaps per face corner, to the same values) and take the
   // box of the drawable vertices: every pixel a triangle covers and every vertex inside the image
@@ -526,13 +530,6 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
       all_drawable = false;
     }
   }
-  // On a closed surface every pixel centre that some drawn triangle covers is covered by
-  // triangles of both orientations: by the fill rule's exact test, a pixel is covered when the
-  // point moved from its centre by (e, e^2), e infinitesimal, lies strictly inside; that point is
-  // on no edge, and the winding numbers of all triangle outlines around it sum to zero, since
-  // each directed edge cancels its reverse. That needs every triangle drawn, so every vertex
-  // drawable; then only triangles of positive area in the image are drawn.
-  const bool cull = closed_surface && all_drawable;
   box_ = cv::Rect();
   if (min_x <= max_x) {
     const int x0 = std::max(0, static_cast<int>(std::floor(min_x)) - 2);
@@ -545,8 +542,26 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
   const size_t framed_width = static_cast<size_t>(box_.width) + 2;
   const size_t framed_height = static_cast<size_t>(box_.height) + 2;
   stride_ = framed_width + kMaxBlock;
+  // Room for the largest box of this image size once and for all: a body that comes closer to
+  // the camera does not reallocate.
+  buffer_.reserve((static_cast<size_t>(std::max(width, 0)) + 2 + kMaxBlock) *
+                  (static_cast<size_t>(std::max(height, 0)) + 2));
   buffer_.resize(stride_ * framed_height);
   std::memset(buffer_.data(), 0, buffer_.size());
+  FrameBuffer();
+  used_contours_ = false;
+  if (box_.empty()) return;
+  if (surface != nullptr && surface->closed() && all_drawable) {
+    used_contours_ = true;
+    DrawContours(faces, projected, *surface);
+  } else {
+    DrawTriangles(faces, projected);
+  }
+}
+
+void CoverageBox::FrameBuffer() {
+  const size_t framed_width = static_cast<size_t>(box_.width) + 2;
+  const size_t framed_height = static_cast<size_t>(box_.height) + 2;
   uchar* data = buffer_.data();
   std::memset(data, 255, framed_width);
   std::memset(data + (framed_height - 1) * stride_, 255, framed_width);
@@ -554,11 +569,15 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
     data[r * stride_] = 255;
     data[r * stride_ + framed_width - 1] = 255;
   }
-  if (box_.empty() || getenv("P0")) return;
+}
 
+void CoverageBox::DrawTriangles(const std::vector<Eigen::Vector3i>& faces,
+                                const std::vector<Eigen::Vector2d>& projected) {
+  const int width = width_, height = height_;
+  uchar* data = buffer_.data();
   // Pass 1, without a branch that depends on the triangle: the faces worth drawing, by kind (small
-  // ones by the block width they need, then large ones). Branches on the orientation or on the
-  // size would be mispredicted about every other triangle.
+  // ones by the block width they need, then large ones), so that pass 2 does not branch on the
+  // kind.
   const int num_faces = static_cast<int>(faces.size());
   lists_.resize(4 * static_cast<size_t>(num_faces));
   int* list[4];
@@ -584,8 +603,7 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
     // As SetUpTriangle's (snapped coordinates differ by less than 2^29).
     const int64_t area2 = int64_t{vx[1] - vx[0]} * (vy[2] - vy[0]) -
                           int64_t{vy[1] - vy[0]} * (vx[2] - vx[0]);
-    const bool keep = drawable & (x_begin < x_end) & (y_begin < y_end) & (area2 != 0) &
-                      !(cull & (area2 < 0));
+    const bool keep = drawable & (x_begin < x_end) & (y_begin < y_end) & (area2 != 0);
     const int columns = x_end - x_begin;
     const bool large = (max_sx - min_sx >= kSmallExtent) | (max_sy - min_sy >= kSmallExtent) |
                        (columns > kMaxBlock);
@@ -598,7 +616,6 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
   // RenderCoverage (64-bit, exact).
   const BoxTarget target{snapped, data, stride_, box_.x, box_.y, width, height};
   const SmallDrawers& drawers = Drawers();
-  if (getenv("P1")) { data[1] = count[0] + count[1]; return; }
   for (int k = 0; k < 3; ++k) drawers.width[k](target, faces.data(), list[k], count[k]);
   Triangle t;
   for (int i = 0; i < count[3]; ++i) {
@@ -607,6 +624,193 @@ void CoverageBox::Render(const Camera& camera, const std::vector<Eigen::Vector3i
       continue;
     ScanTriangle(t, [&](int y, int x0, int x1) { FillSpan(target.At(x0, y), 0, x1 - x0); });
   }
+}
+
+namespace {
+
+// Turns the steps in row[first, box_width) into coverage: 255 where their running sum (mod 256)
+// is not 0. Steps lie in [first, last] (and at box_width, ignored); 16 bytes at a time, which
+// may run past `last` (and past the box into its frame and padding, restored by the caller).
+void PrefixCoverage(uchar* row, int first, int last, int box_width) {
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  __m128i carry = zero;
+  int c = first;
+  for (; c <= last; c += 16) {
+    __m128i* p = reinterpret_cast<__m128i*>(row + c);
+    __m128i v = _mm_loadu_si128(p);
+    v = _mm_add_epi8(v, _mm_slli_si128(v, 1));
+    v = _mm_add_epi8(v, _mm_slli_si128(v, 2));
+    v = _mm_add_epi8(v, _mm_slli_si128(v, 4));
+    v = _mm_add_epi8(v, _mm_slli_si128(v, 8));
+    v = _mm_add_epi8(v, carry);
+    const __m128i high = _mm_unpackhi_epi8(v, v);  // broadcast byte 15
+    carry = _mm_shuffle_epi32(_mm_unpackhi_epi16(high, high), 0xFF);
+    _mm_storeu_si128(p, _mm_andnot_si128(_mm_cmpeq_epi8(v, zero), _mm_set1_epi8(-1)));
+  }
+  const uchar sum = static_cast<uchar>(_mm_cvtsi128_si32(carry));
+#else
+  uchar sum = 0;
+  int c = first;
+  for (; c <= last; ++c) {
+    sum = static_cast<uchar>(sum + row[c]);
+    row[c] = sum != 0 ? 255 : 0;
+  }
+#endif
+  // Past the last step the count stays at its final value.
+  if (sum != 0 && c < box_width) std::memset(row + c, 255, static_cast<size_t>(box_width - c));
+}
+
+}  // namespace
+
+ClosedSurface::ClosedSurface(const std::vector<Eigen::Vector3i>& faces)
+    : num_faces_(faces.size()) {
+  struct Directed {
+    int lo, hi;
+    bool reversed;  // hi -> lo
+    int face;
+    bool operator<(const Directed& o) const {
+      if (lo != o.lo) return lo < o.lo;
+      if (hi != o.hi) return hi < o.hi;
+      if (reversed != o.reversed) return reversed < o.reversed;
+      return face < o.face;
+    }
+  };
+  std::vector<Directed> directed;
+  directed.reserve(3 * faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      if (a == b) continue;  // never crosses a row
+      directed.push_back({std::min(a, b), std::max(a, b), a > b, static_cast<int>(f)});
+    }
+  }
+  std::sort(directed.begin(), directed.end());
+  for (size_t i = 0; i < directed.size();) {
+    size_t j = i;
+    while (j < directed.size() && directed[j].lo == directed[i].lo &&
+           directed[j].hi == directed[i].hi)
+      ++j;
+    size_t forward = i;  // lo -> hi first, then hi -> lo
+    while (forward < j && !directed[forward].reversed) ++forward;
+    const size_t num_forward = forward - i, num_reversed = j - forward;
+    if (num_forward != num_reversed) {
+      edges_.clear();
+      closed_ = false;
+      return;
+    }
+    for (size_t m = 0; m < num_forward; ++m) {
+      edges_.push_back(
+          {directed[i].lo, directed[i].hi, directed[i + m].face, directed[forward + m].face});
+    }
+    i = j;
+  }
+  closed_ = true;
+}
+
+// Why the contours give RenderCoverage's pixels. RenderCoverage covers pixel p by triangle T when
+// E_k(p) >= bias_k for its three edges (T oriented so that E_k > 0 inside). That is the same as
+// the point q = p + (e, e^2), e > 0 infinitesimal, lying strictly inside T: where E_k(p) = 0, E_k
+// at q has the sign of -dy (dy != 0) or of dx (dy = 0), positive exactly on top and left edges;
+// q lies on no edge. Along the row of q (y + e^2 meets no snapped vertex: rows crossed by edge
+// a -> b are those with min(a_y, b_y) <= 256 y < max(a_y, b_y)), T covers q when its left edge
+// (dy < 0) has q to its right and its right edge (dy > 0) does not, so
+//   [q in T] = [x >= L_left] - [x >= R_right + 1],
+// with L the first column satisfying the left edge's test and R the last satisfying the right
+// edge's (exact: the scan-line walker's floor divisions). The reversed edge b -> a has E = -E and
+// the complementary bias, so its own "first column" is R + 1: every directed edge contributes
+// c(a -> b) = +[x >= L] when it runs upwards (dy < 0), -[x >= L of its reverse] when it runs
+// downwards, and c(b -> a) = -c(a -> b). The number of positive-area ("front") triangles
+// covering p is the sum of c over their directed edges; pairing each with its reverse (closed
+// surfaces: ClosedSurface), a pair contributes (front(face_ab) - front(face_ba)) c(a -> b), zero
+// unless the orientation flips across the edge. Since every triangle is drawn (all vertices
+// drawable) and the outlines' winding numbers around q sum to zero over a closed surface, a pixel
+// covered by any triangle is covered by a front one, so coverage = [count >= 1]. Zero-area faces
+// have no interior and count as back faces.
+void CoverageBox::DrawContours(const std::vector<Eigen::Vector3i>& faces,
+                               const std::vector<Eigen::Vector2d>& projected,
+                               const ClosedSurface& surface) {
+  const int32_t* s = snapped_.data();
+  const size_t num_faces = faces.size();
+  front_.resize(num_faces);
+  for (size_t f = 0; f < num_faces; ++f) {
+    const Eigen::Vector3i& face = faces[f];
+    const int64_t x0 = s[2 * face[0]], y0 = s[2 * face[0] + 1];
+    const int64_t x1 = s[2 * face[1]], y1 = s[2 * face[1] + 1];
+    const int64_t x2 = s[2 * face[2]], y2 = s[2 * face[2] + 1];
+    front_[f] = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0) > 0;  // as SetUpTriangle's area2
+  }
+  const std::vector<ClosedSurface::EdgePair>& edges = surface.edges();
+  contour_.resize(edges.size());
+  int num_contour = 0;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    contour_[num_contour] = static_cast<int>(i);
+    num_contour += front_[edges[i].face_ab] != front_[edges[i].face_ba];
+  }
+
+  // Each crossing adds its sign at its column to the byte there (mod 256): the box's rows become
+  // the steps of the count of front triangles, which a prefix sum along the row turns into the
+  // count itself. Columns are clipped to [0, box width]; the last one is the right frame column,
+  // restored afterwards. Per row: the first and last column inside the box and how many
+  // crossings (the count is at most that, so below 256 while a row has fewer than 255).
+  const int box_x = box_.x, box_y = box_.y, box_width = box_.width, box_height = box_.height;
+  const size_t stride = stride_;
+  uchar* data = buffer_.data();
+  uchar* first_row = data + stride + 1;  // box pixel (0, 0)
+  row_first_.reserve(static_cast<size_t>(height_));  // the largest box
+  row_last_.reserve(static_cast<size_t>(height_));
+  row_crossings_.reserve(static_cast<size_t>(height_));
+  row_first_.assign(box_height, box_width);
+  row_last_.assign(box_height, -1);
+  row_crossings_.assign(box_height, 0);
+  const int64_t s256 = static_cast<int64_t>(kSubpixel);
+  for (int j = 0; j < num_contour; ++j) {
+    const ClosedSurface::EdgePair& e = edges[contour_[j]];
+    int64_t fx = s[2 * e.a], fy = s[2 * e.a + 1], tx = s[2 * e.b], ty = s[2 * e.b + 1];
+    if (fy == ty) continue;  // horizontal: crosses no row
+    // net = front(face_ab) - front(face_ba) for a -> b; walked upwards (dy < 0, a left edge of
+    // the test), which for a downward edge is its reverse with the opposite sign.
+    bool positive = front_[e.face_ab] != 0;
+    if (ty > fy) {
+      std::swap(fx, tx);
+      std::swap(fy, ty);
+      positive = !positive;
+    }
+    const uchar step = positive ? 1 : 255;
+    // Rows y with ty <= 256 y < fy, within the box.
+    const int64_t y_first = std::max<int64_t>(box_y, CeilDiv(ty, s256));
+    const int64_t y_last = std::min<int64_t>(box_y + box_height - 1, CeilDiv(fy, s256) - 1);
+    if (y_first > y_last) continue;
+    // SetUpTriangle's edge function from (fx, fy) to (tx, ty): a top-left edge (bias 0), covered
+    // for x >= -floor((step_y y + offset) / step_x).
+    const int64_t dx = tx - fx, dy = ty - fy;
+    const int64_t step_x = -dy * s256, step_y = dx * s256, offset = dy * fx - dx * fy;
+    EdgeWalk walk = StartWalk(step_y * y_first + offset, step_y, step_x);
+    for (int row = static_cast<int>(y_first - box_y), end = static_cast<int>(y_last - box_y);
+         row <= end; ++row) {
+      const int column = static_cast<int>(std::clamp<int64_t>(-walk.f - box_x, 0, box_width));
+      first_row[static_cast<size_t>(row) * stride + column] += step;
+      row_first_[row] = std::min(row_first_[row], column);
+      row_last_[row] = std::max(row_last_[row], std::min(column, box_width - 1));
+      ++row_crossings_[row];
+      walk.Step();
+    }
+  }
+  for (int r = 0; r < box_height; ++r) {
+    if (row_crossings_[r] >= 255) {  // the count might wrap: draw the triangles instead
+      std::memset(data, 0, buffer_.size());
+      FrameBuffer();
+      used_contours_ = false;
+      DrawTriangles(faces, projected);
+      return;
+    }
+  }
+  for (int r = 0; r < box_height; ++r) {
+    if (row_first_[r] > row_last_[r]) continue;  // no crossing inside the box: stays 0
+    PrefixCoverage(first_row + static_cast<size_t>(r) * stride, row_first_[r], row_last_[r],
+                   box_width);
+  }
+  for (int r = 0; r < box_height; ++r) first_row[static_cast<size_t>(r) * stride + box_width] = 255;
 }
 
 cv::Mat CoverageBox::coverage() const {

@@ -78,30 +78,66 @@ class Rasterizer {
   std::vector<Eigen::Vector3d> normals_in_camera_;
 };
 
+// The edges of a triangle mesh paired for CoverageBox's contour path: each directed edge a -> b
+// of a face (in the face's order 0 -> 1 -> 2 -> 0) with an occurrence of its reverse b -> a in
+// another (or the same) face. closed() is false when some directed edge occurs more often than
+// its reverse: the faces do not form closed, consistently oriented surfaces. Built once per mesh
+// (sorts the 3F directed edges).
+class ClosedSurface {
+ public:
+  struct EdgePair {
+    int a, b;     // vertices
+    int face_ab;  // the face with a -> b
+    int face_ba;  // the face with b -> a
+  };
+
+  ClosedSurface() = default;
+  explicit ClosedSurface(const std::vector<Eigen::Vector3i>& faces);
+
+  bool closed() const { return closed_; }
+  size_t num_faces() const { return num_faces_; }
+  // Empty unless closed(); edges from a vertex to itself are left out.
+  const std::vector<EdgePair>& edges() const { return edges_; }
+
+ private:
+  bool closed_ = false;
+  size_t num_faces_ = 0;
+  std::vector<EdgePair> edges_;
+};
+
 // RenderCoverage restricted to the box of the projected vertices: the silhouette term's hot path
-// (ComputeBoundaryVertices in boundary_vertices.h). The covered pixels are exactly those of
-// RenderCoverage (the same snapped vertices and the same exact integer test per pixel centre,
-// evaluated for small triangles in blocks of 4, 8 or 16 pixels with SSE2), but only the box is
-// cleared and kept: the bounding box of the finite projections, grown by 2 pixels and clipped to
-// the image. Every image pixel outside the box is uncovered. The buffer has a one-pixel frame
-// around the box that holds 255: where the box touches the image border the frame stands for the
-// pixels outside the image, which the boundary window ignores. Buffers are reused (no heap
-// allocation once sized for the largest box).
+// (BoundaryVertexFinder and ComputeBoundaryVertices in boundary_vertices.h). The covered pixels
+// are exactly those of RenderCoverage, but only the box is cleared and kept: the bounding box of
+// the finite projections, grown by 2 pixels and clipped to the image. Every image pixel outside
+// the box is uncovered. The buffer has a one-pixel frame around the box that holds 255: where the
+// box touches the image border the frame stands for the pixels outside the image, which the
+// boundary window ignores. Buffers are reused (no heap allocation once sized for the largest box
+// and contour).
+//
+// Two ways to the same pixels, both on RenderCoverage's snapped vertices (1/256 px) and exact
+// integer edge functions:
+//  - triangles: every triangle, small ones tested a block of 4, 8 or 16 pixels at a time (SSE2,
+//    or AVX2 where the processor has it), large ones by RenderCoverage's scan-line walker;
+//  - contours, when a closed ClosedSurface of the faces is given and every projection is finite
+//    and within 2^20 px: only the edges where the orientation of the projected faces flips
+//    (the silhouette and the folds) are walked, and each row is filled between their crossings.
+//    Exact by the argument in rasterizer.cc (CoverageBox::DrawContours); about 10 times fewer
+//    operations than the triangles on the DDC actor.
 class CoverageBox {
  public:
   // Face indices must be valid for `projected` (not checked: hot path); triangles with a
-  // non-finite projected vertex are skipped, as in RenderCoverage. `closed_surface` says that the
-  // faces form closed, consistently oriented surfaces (IsClosedSurface; not checked here): then,
-  // when every projection is finite and within 2^20 px, only the triangles that keep their
-  // orientation in the image are drawn, which covers exactly the same pixels (proof in the
-  // source) in about half the time.
+  // non-finite projected vertex are skipped, as in RenderCoverage. `surface`, when given, must
+  // have been built from these `faces` (their count is checked).
   void Render(const Camera& camera, const std::vector<Eigen::Vector3i>& faces,
-              const std::vector<Eigen::Vector2d>& projected, bool closed_surface = false);
+              const std::vector<Eigen::Vector2d>& projected,
+              const ClosedSurface* surface = nullptr);
 
   int width() const { return width_; }  // of the image of the last Render
   int height() const { return height_; }
   // In image pixels; empty when no projection is near the image.
   const cv::Rect& box() const { return box_; }
+  // Whether the last Render took the contour path.
+  bool used_contours() const { return used_contours_; }
   // CV_8U (0 or 255), box()'s size: a header on the buffer, valid until the next Render.
   cv::Mat coverage() const;
   // The full image (width() x height(), CV_8U): equal to RenderCoverage's result.
@@ -114,13 +150,24 @@ class CoverageBox {
   size_t num_projected() const { return num_projected_; }
 
  private:
+  void DrawTriangles(const std::vector<Eigen::Vector3i>& faces,
+                     const std::vector<Eigen::Vector2d>& projected);
+  void DrawContours(const std::vector<Eigen::Vector3i>& faces,
+                    const std::vector<Eigen::Vector2d>& projected, const ClosedSurface& surface);
+  void FrameBuffer();  // the frame of 255 around the (cleared) box
+
   int width_ = 0, height_ = 0;
   size_t num_projected_ = 0;
   cv::Rect box_;
+  bool used_contours_ = false;
   size_t stride_ = 0;
   std::vector<uchar> buffer_;
   std::vector<int32_t> snapped_;  // per vertex x, y in 1/256 px; INT32_MIN when not drawable
-  std::vector<int> lists_;        // faces to draw, by kind
+  std::vector<int> lists_;        // triangles: faces to draw, by kind
+  std::vector<uchar> front_;      // contours: per face, positive area in the image
+  std::vector<int> contour_;      // contours: edge pairs whose faces differ in orientation
+  std::vector<int> row_first_, row_last_;  // contours: per box row, the columns crossed
+  std::vector<int> row_crossings_;         // contours: per box row, how many crossings
 };
 
 // Projects world points with the camera (distortion included). Points with camera z <= near_mm

@@ -58,7 +58,9 @@ std::vector<MvblProgressFrame> ReadMvblProgress(const std::string& path,
   std::ifstream in(path);
   std::string line;
   if (!in || !std::getline(in, line)) return done;
-  if (nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false) != header)
+  // A discarded (unparsable) value compares unequal to nothing, hence the explicit test.
+  const nlohmann::json found = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (found.is_discarded() || found != header)
     throw Error(path +
                 ":1: expected the progress of this request (same dataset, frames, "
                 "cameras, graph, stages and settings); remove it or pass --resume=false");

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/text_file.h"
 #include "io/json_util.h"
 #include "test_data.h"
 
@@ -24,14 +25,13 @@ LandmarkSet TwoLandmarks() {
 // A shard's outputs with the given frames: values derived from the frame number.
 MvblOutputs ShardOutputs(const std::vector<int>& frames, int nodes) {
   MvblOutputs outputs;
-  outputs.motion.fps = 50;
   outputs.deformation.num_nodes = nodes;
   for (int frame : frames) {
     MvblFrameResult result;
     result.dofs = Eigen::Vector3d(frame, 0.5, -0.25);
     result.translation = Eigen::Vector3d(frame, 2, 3);
     result.node_euler.assign(3 * nodes, 0.01 * frame);
-    result.node_translation.assign(3 * nodes, -1.5 * frame);
+    result.node_translation.assign(3 * nodes, -1.5 * frame - 1);
     result.cost_after = {{"keypoint", 0.5 * frame}};
     const std::vector<Eigen::Vector3d> landmarks = {Eigen::Vector3d(frame, 1, 2),
                                                     Eigen::Vector3d(frame, 3, 4)};
@@ -65,22 +65,25 @@ TEST(MvblOutput, MergeJoinsShardsInOrder) {
   const MvblOutputs merged = MergeMvblOutputs({dir + "/m0", dir + "/m1"});
   const MvblOutputs whole = ShardOutputs({0, 1, 2, 3, 4}, 2);
   EXPECT_EQ(merged.motion.frame_ids, whole.motion.frame_ids);
-  EXPECT_EQ(merged.motion.fps, 50);
   ASSERT_EQ(merged.motion.NumFrames(), 5);
   for (int f = 0; f < 5; ++f) EXPECT_EQ(merged.motion.frames[f], whole.motion.frames[f]);
   EXPECT_EQ(merged.meshes.frame_ids, whole.meshes.frame_ids);
   EXPECT_EQ(merged.meshes.frames, whole.meshes.frames);
   EXPECT_EQ(merged.deformation.num_nodes, 2);
   ASSERT_EQ(merged.deformation.frames.size(), 5u);
-  EXPECT_EQ(merged.deformation.frames.at(3).translation, Eigen::VectorXd::Constant(6, -4.5));
-  ASSERT_EQ(merged.landmarks.size(), 5u);
-  EXPECT_EQ(merged.landmarks.at(4), whole.landmarks.at(4));
+  EXPECT_EQ(merged.deformation.frames.at(3).translation, Eigen::VectorXd::Constant(6, -5.5));
+  // Landmarks as read back (points_json orders a frame's points by name).
+  WriteMvblOutputs(dir + "/whole", whole);
+  EXPECT_EQ(merged.landmarks, ReadFramePoints(dir + "/whole/landmarks3d.json"));
+  EXPECT_EQ(merged.landmarks.size(), 5u);
   EXPECT_EQ(merged.report, whole.report);  // "frames" only: the merge adds no note
 
-  // Written and read again, the merge is what one run over all frames writes.
+  // Written, the merge is byte for byte what one run over all frames writes (but for the order
+  // of a frame's landmarks).
   WriteMvblOutputs(dir + "/m", merged);
-  EXPECT_EQ(ReadJsonFile(dir + "/m/report.json"), whole.report);
-  EXPECT_TRUE(std::filesystem::exists(dir + "/m/deformation.json"));
+  for (const char* file : {"motion.motion", "deformation.json", "meshes.meshes", "report.json"})
+    EXPECT_EQ(ReadFileToString(dir + "/m/" + file), ReadFileToString(dir + "/whole/" + file))
+        << file;
 }
 
 TEST(MvblOutput, MergeWithoutGraphAndWithAMissingFile) {
