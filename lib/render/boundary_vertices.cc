@@ -98,8 +98,7 @@ void ComputeBoundaryVertices(const Camera& camera, const std::vector<Eigen::Vect
 BoundaryVertexFinder::BoundaryVertexFinder(const std::vector<Eigen::Vector3i>& faces)
     : faces_(faces), surface_(faces) {}
 
-void BoundaryVertexFinder::Find(const Camera& camera,
-                                const std::vector<Eigen::Vector2d>& projected,
+void BoundaryVertexFinder::Find(const Camera& camera, const std::vector<Eigen::Vector2d>& projected,
                                 std::vector<int>* boundary) {
   coverage_.Render(camera, faces_, projected, &surface_);
   boundary->clear();

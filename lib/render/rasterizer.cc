@@ -1,6 +1,7 @@
 #include "render/rasterizer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -210,7 +211,6 @@ inline void FillSpan(uchar* row, int x0, int x1) {
   }
 }
 
-
 // CoverageBox's small triangles: vertex extents below 64 px and at most 16 pixel centres per row.
 // In coordinates relative to the triangle's first pixel centre every edge function value over its
 // rows (and a 16-pixel block, and one row past the last) stays below 2^30, so int32 is exact.
@@ -307,8 +307,7 @@ inline void OrBytes4(uchar* p, uint32_t bytes) {
 }
 
 __attribute__((target("avx2"))) inline int InsideMask(__m256i a, __m256i b, __m256i c) {
-  return ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(a, b), c))) &
-         0xFF;
+  return ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(a, b), c))) & 0xFF;
 }
 
 // Width 4 takes two rows per vector (lanes 0-3 row r, 4-7 row r + 1): an odd count also tests
@@ -323,10 +322,10 @@ __attribute__((target("avx2"))) inline void FillRowsAvx2(uchar* row, size_t stri
     const __m256i second = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
     __m256i v[3], down[3];
     for (int k = 0; k < 3; ++k) {
-      v[k] = _mm256_add_epi32(
-          _mm256_set1_epi32(e[k]),
-          _mm256_add_epi32(_mm256_mullo_epi32(column, _mm256_set1_epi32(sx[k])),
-                           _mm256_mullo_epi32(second, _mm256_set1_epi32(sy[k]))));
+      v[k] =
+          _mm256_add_epi32(_mm256_set1_epi32(e[k]),
+                           _mm256_add_epi32(_mm256_mullo_epi32(column, _mm256_set1_epi32(sx[k])),
+                                            _mm256_mullo_epi32(second, _mm256_set1_epi32(sy[k]))));
       down[k] = _mm256_set1_epi32(2 * sy[k]);
     }
     for (int r = 0; r < rows; r += 2, row += 2 * stride) {
@@ -342,7 +341,8 @@ __attribute__((target("avx2"))) inline void FillRowsAvx2(uchar* row, size_t stri
     for (int k = 0; k < 3; ++k) {
       v[0][k] = _mm256_add_epi32(_mm256_set1_epi32(e[k]),
                                  _mm256_mullo_epi32(column, _mm256_set1_epi32(sx[k])));
-      if constexpr (kVectors == 2) v[1][k] = _mm256_add_epi32(v[0][k], _mm256_set1_epi32(8 * sx[k]));
+      if constexpr (kVectors == 2)
+        v[1][k] = _mm256_add_epi32(v[0][k], _mm256_set1_epi32(8 * sx[k]));
       down[k] = _mm256_set1_epi32(sy[k]);
     }
     for (int r = 0; r < rows; ++r, row += stride) {
@@ -440,17 +440,14 @@ struct SmallDrawers {
   DrawSmallFn width[3];
 };
 
-SmallDrawers ChooseSmallDrawers() {
+std::atomic<bool> g_avx2_allowed{true};  // CoverageBox::AllowAvx2
+
+SmallDrawers Drawers() {
 #if defined(DEEPCAP_RASTER_AVX2)
-  if (__builtin_cpu_supports("avx2"))
+  if (g_avx2_allowed.load(std::memory_order_relaxed) && __builtin_cpu_supports("avx2"))
     return {{DrawSmallAvx2<4>, DrawSmallAvx2<8>, DrawSmallAvx2<16>}};
 #endif
   return {{DrawSmall<4>, DrawSmall<8>, DrawSmall<16>}};
-}
-
-const SmallDrawers& Drawers() {
-  static const SmallDrawers drawers = ChooseSmallDrawers();
-  return drawers;
 }
 
 cv::Vec3f SampleBilinear(const cv::Mat& image, double col, double row) {
@@ -594,15 +591,19 @@ void CoverageBox::DrawTriangles(const std::vector<Eigen::Vector3i>& faces,
       vx[k] = drawable ? vx[k] : 0;
       vy[k] = drawable ? vy[k] : 0;
     }
-    const int32_t min_sx = std::min({vx[0], vx[1], vx[2]}), max_sx = std::max({vx[0], vx[1], vx[2]});
-    const int32_t min_sy = std::min({vy[0], vy[1], vy[2]}), max_sy = std::max({vy[0], vy[1], vy[2]});
+    const int32_t min_sx = std::min({vx[0], vx[1], vx[2]}),
+                  max_sx = std::max({vx[0], vx[1], vx[2]});
+    const int32_t min_sy = std::min({vy[0], vy[1], vy[2]}),
+                  max_sy = std::max({vy[0], vy[1], vy[2]});
     // Pixel centres of the vertices' box: ceil and floor of a division by 256, clipped (an
     // arithmetic shift floors negative values too).
-    const int x_begin = (std::max(min_sx, 0) + 255) >> 8, x_end = std::min(width, (max_sx >> 8) + 1);
-    const int y_begin = (std::max(min_sy, 0) + 255) >> 8, y_end = std::min(height, (max_sy >> 8) + 1);
+    const int x_begin = (std::max(min_sx, 0) + 255) >> 8,
+              x_end = std::min(width, (max_sx >> 8) + 1);
+    const int y_begin = (std::max(min_sy, 0) + 255) >> 8,
+              y_end = std::min(height, (max_sy >> 8) + 1);
     // As SetUpTriangle's (snapped coordinates differ by less than 2^29).
-    const int64_t area2 = int64_t{vx[1] - vx[0]} * (vy[2] - vy[0]) -
-                          int64_t{vy[1] - vy[0]} * (vx[2] - vx[0]);
+    const int64_t area2 =
+        int64_t{vx[1] - vx[0]} * (vy[2] - vy[0]) - int64_t{vy[1] - vy[0]} * (vx[2] - vx[0]);
     const bool keep = drawable & (x_begin < x_end) & (y_begin < y_end) & (area2 != 0);
     const int columns = x_end - x_begin;
     const bool large = (max_sx - min_sx >= kSmallExtent) | (max_sy - min_sy >= kSmallExtent) |
@@ -615,7 +616,7 @@ void CoverageBox::DrawTriangles(const std::vector<Eigen::Vector3i>& faces,
   // Pass 2: small triangles in blocks, then large ones with the scan-line walker of
   // RenderCoverage (64-bit, exact).
   const BoxTarget target{snapped, data, stride_, box_.x, box_.y, width, height};
-  const SmallDrawers& drawers = Drawers();
+  const SmallDrawers drawers = Drawers();
   for (int k = 0; k < 3; ++k) drawers.width[k](target, faces.data(), list[k], count[k]);
   Triangle t;
   for (int i = 0; i < count[3]; ++i) {
@@ -663,8 +664,7 @@ void PrefixCoverage(uchar* row, int first, int last, int box_width) {
 
 }  // namespace
 
-ClosedSurface::ClosedSurface(const std::vector<Eigen::Vector3i>& faces)
-    : num_faces_(faces.size()) {
+ClosedSurface::ClosedSurface(const std::vector<Eigen::Vector3i>& faces) : num_faces_(faces.size()) {
   struct Directed {
     int lo, hi;
     bool reversed;  // hi -> lo
@@ -756,7 +756,7 @@ void CoverageBox::DrawContours(const std::vector<Eigen::Vector3i>& faces,
   const int box_x = box_.x, box_y = box_.y, box_width = box_.width, box_height = box_.height;
   const size_t stride = stride_;
   uchar* data = buffer_.data();
-  uchar* first_row = data + stride + 1;  // box pixel (0, 0)
+  uchar* first_row = data + stride + 1;              // box pixel (0, 0)
   row_first_.reserve(static_cast<size_t>(height_));  // the largest box
   row_last_.reserve(static_cast<size_t>(height_));
   row_crossings_.reserve(static_cast<size_t>(height_));
@@ -812,6 +812,8 @@ void CoverageBox::DrawContours(const std::vector<Eigen::Vector3i>& faces,
   }
   for (int r = 0; r < box_height; ++r) first_row[static_cast<size_t>(r) * stride + box_width] = 255;
 }
+
+void CoverageBox::AllowAvx2(bool allowed) { g_avx2_allowed = allowed; }
 
 cv::Mat CoverageBox::coverage() const {
   if (box_.empty()) return cv::Mat();

@@ -149,6 +149,10 @@ class CoverageBox {
   // How many projections the last Render was given.
   size_t num_projected() const { return num_projected_; }
 
+  // Tests: false makes the triangle path use its SSE2 blocks even where the processor has AVX2
+  // (the default, true, takes AVX2 where available). Process-wide.
+  static void AllowAvx2(bool allowed);
+
  private:
   void DrawTriangles(const std::vector<Eigen::Vector3i>& faces,
                      const std::vector<Eigen::Vector2d>& projected);

@@ -7,6 +7,7 @@ FrameObservations ReadFrameObservations(const Sequence& sequence, int frame,
                                         const ObservationRequest& request,
                                         std::vector<cv::Mat>* masks) {
   FrameObservations observations;
+  observations.frame = frame;
   if (masks) masks->clear();
   for (int c = 0; c < sequence.NumCameras(); ++c) {
     observations.keypoints.push_back(sequence.ReadLandmarkDetections(

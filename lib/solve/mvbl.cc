@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "layers/global_alignment.h"
+#include "layers/posed_surface.h"
 #include "model/kinematics.h"
 
 namespace deepcap {
@@ -58,8 +59,6 @@ MvblSolver::MvblSolver(const Character& character, const EmbeddedGraph* graph, c
     : character_(character), graph_(graph), rig_(rig), options_(options) {
   const Skeleton& skeleton = character.skeleton;
   if (graph) layer_ = std::make_unique<DeformationLayer>(character, *graph);
-  ComputeWorldFromJoint(skeleton, character.rest_dofs.data(), &rest_joint_from_world_);
-  for (RigidTransformd& t : rest_joint_from_world_) t = t.Inverse();
   for (int d = 0; d < skeleton.NumDofs(); ++d) {
     bool prismatic = false;
     for (const DofJoint& dj : skeleton.dofs[d].joints)
@@ -100,22 +99,11 @@ std::vector<Eigen::Vector3d> MvblSolver::Landmarks(const MvblFrameResult& result
 }
 
 std::vector<Eigen::Vector3d> MvblSolver::Surface(const MvblFrameResult& result) const {
-  std::vector<RigidTransformd> world_from_joint;
-  ComputeWorldFromJoint(character_.skeleton, result.dofs.data(), &world_from_joint);
-  std::vector<Eigen::Vector3d> vertices;
-  if (layer_ && !result.node_euler.empty()) {
-    DeformationOutput<double> deformed;
-    layer_->Evaluate(world_from_joint, result.node_euler.data(), result.node_translation.data(),
-                     nullptr, false, &deformed);
-    vertices = std::move(deformed.vertices);
-  } else {
-    std::vector<RigidTransformd> bones;
-    ComputeBoneTransforms(character_.skin, world_from_joint, rest_joint_from_world_, &bones);
-    SkinPoints(character_.skin, bones, character_.mesh.vertices, SkinningMethod::kDualQuaternion,
-               &vertices);
-  }
-  for (Eigen::Vector3d& v : vertices) v += result.translation;
-  return vertices;
+  // A result without a deformation is the template skinned by dual quaternions.
+  const bool deformed = layer_ && !result.node_euler.empty();
+  return PosedSurface(character_, deformed ? layer_.get() : nullptr, result.dofs,
+                      result.translation, deformed ? result.node_euler : std::vector<double>(),
+                      deformed ? result.node_translation : std::vector<double>());
 }
 
 MvblFrameResult MvblSolver::SolveFrame(const FrameObservations& observations,

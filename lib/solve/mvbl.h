@@ -121,7 +121,6 @@ class MvblSolver {
   std::unique_ptr<FrameEnergy> refinement_energy_;
   PosePriorTerm* refinement_prior_ = nullptr;  // owned by refinement_energy_
   std::vector<std::vector<Eigen::Vector3d>> pose_keypoints_;
-  std::vector<RigidTransformd> rest_joint_from_world_;
   std::vector<int> fixed_dofs_;      // drive prismatic joints or move no landmark
   std::vector<int> prismatic_dofs_;  // drive prismatic joints
   int root_rotation_dof_ = -1;       // rotates the root about the vertical axis, for restarts

@@ -57,12 +57,11 @@ Camera ImageOnly(int width, int height) {
 Mesh Icosphere(int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   Mesh mesh;
-  mesh.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  mesh.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  mesh.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  mesh.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<int, int>, int> middle;
     auto mid = [&](int a, int b) {
@@ -114,17 +113,18 @@ std::vector<Eigen::Vector2d> LatticeProjection(int num, double x0, double x1, do
 
 // A smooth view of a unit-radius mesh: rotated, scaled to `radius_px` around `centre`, projected
 // orthographically, then moved by up to `jitter` px per vertex and snapped to `step` px.
-std::vector<Eigen::Vector2d> View(const Mesh& mesh, const Eigen::Vector2d& centre,
-                                  double radius_px, double jitter, double step, std::mt19937* rng) {
+std::vector<Eigen::Vector2d> View(const Mesh& mesh, const Eigen::Vector2d& centre, double radius_px,
+                                  double jitter, double step, std::mt19937* rng) {
   std::uniform_real_distribution<double> unit(-1, 1);
   const Eigen::Matrix3d r =
-      Eigen::Quaterniond(Eigen::Vector4d(unit(*rng), unit(*rng), unit(*rng), unit(*rng)).normalized())
+      Eigen::Quaterniond(
+          Eigen::Vector4d(unit(*rng), unit(*rng), unit(*rng), unit(*rng)).normalized())
           .toRotationMatrix();
   std::vector<Eigen::Vector2d> p;
   for (const Eigen::Vector3d& v : mesh.vertices) {
     const Eigen::Vector3d w = r * v;
-    Eigen::Vector2d q = centre + radius_px * w.head<2>() +
-                        jitter * Eigen::Vector2d(unit(*rng), unit(*rng));
+    Eigen::Vector2d q =
+        centre + radius_px * w.head<2>() + jitter * Eigen::Vector2d(unit(*rng), unit(*rng));
     if (step > 0) q = (q / step).array().round() * step;
     p.push_back(q);
   }
@@ -219,7 +219,18 @@ TEST(ClosedSurfaceTest, PairsEdgesOfClosedMeshesOnly) {
   EXPECT_TRUE(ClosedSurface(std::vector<Eigen::Vector3i>()).closed());
 }
 
-TEST(CoverageBoxTest, CrumpledClosedMeshesOnLattices) {
+// The triangle path's small blocks in both instruction sets (AVX2 where the processor has it).
+class CoverageBoxTest : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { CoverageBox::AllowAvx2(GetParam()); }
+  void TearDown() override { CoverageBox::AllowAvx2(true); }
+};
+INSTANTIATE_TEST_SUITE_P(Simd, CoverageBoxTest, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return info.param ? "Avx2IfAvailable" : "Sse2";
+                         });
+
+TEST_P(CoverageBoxTest, CrumpledClosedMeshesOnLattices) {
   // A sphere's and a torus's topology with random lattice positions: the projected surface
   // folds over itself everywhere, and vertices and edges pass through pixel centres.
   std::mt19937 rng(11);
@@ -229,24 +240,26 @@ TEST(CoverageBoxTest, CrumpledClosedMeshesOnLattices) {
   for (int trial = 0; trial < 60; ++trial) {
     const Mesh& mesh = trial % 2 ? sphere : torus;
     const double step = trial % 3 == 0 ? 1.0 : trial % 3 == 1 ? 0.5 : 1.0 / 256;
-    const std::vector<Eigen::Vector2d> p = LatticeProjection(
-        static_cast<int>(mesh.vertices.size()), -8, 80, -8, 64, step, &rng);
-    covered += ExpectSameAsOldPath(camera, mesh.faces, p, true,
-                                   "trial " + std::to_string(trial) + " step " +
-                                       std::to_string(step));
+    const std::vector<Eigen::Vector2d> p =
+        LatticeProjection(static_cast<int>(mesh.vertices.size()), -8, 80, -8, 64, step, &rng);
+    covered +=
+        ExpectSameAsOldPath(camera, mesh.faces, p, true,
+                            "trial " + std::to_string(trial) + " step " + std::to_string(step));
   }
   EXPECT_GT(covered, 60 * 1000);
 }
 
-TEST(CoverageBoxTest, SmoothViewsOfClosedMeshes) {
+TEST_P(CoverageBoxTest, SmoothViewsOfClosedMeshes) {
   std::mt19937 rng(5);
   const Camera camera = ImageOnly(160, 120);
   const Mesh sphere = Icosphere(3), torus = Torus(24, 12, 1.0, 0.35);
   // Two components: a sphere beside a torus.
   Mesh both = sphere;
   for (const Eigen::Vector3i& f : torus.faces)
-    both.faces.emplace_back(f + Eigen::Vector3i::Constant(static_cast<int>(sphere.vertices.size())));
-  for (const Eigen::Vector3d& v : torus.vertices) both.vertices.push_back(0.5 * v + Eigen::Vector3d(0.8, 0, 0));
+    both.faces.emplace_back(f +
+                            Eigen::Vector3i::Constant(static_cast<int>(sphere.vertices.size())));
+  for (const Eigen::Vector3d& v : torus.vertices)
+    both.vertices.push_back(0.5 * v + Eigen::Vector3d(0.8, 0, 0));
   for (int trial = 0; trial < 24; ++trial) {
     const Mesh& mesh = trial % 3 == 0 ? sphere : trial % 3 == 1 ? torus : both;
     // Inside the image, cut by its border, and larger than it (big triangles).
@@ -260,7 +273,7 @@ TEST(CoverageBoxTest, SmoothViewsOfClosedMeshes) {
   }
 }
 
-TEST(CoverageBoxTest, FallsBackToTrianglesWhenContoursDoNotApply) {
+TEST_P(CoverageBoxTest, FallsBackToTrianglesWhenContoursDoNotApply) {
   std::mt19937 rng(3);
   const Camera camera = ImageOnly(96, 80);
   const Mesh sphere = Icosphere(2);
@@ -287,7 +300,7 @@ TEST(CoverageBoxTest, FallsBackToTrianglesWhenContoursDoNotApply) {
   ExpectSameAsOldPath(camera, soup, scattered, false, "soup");
 }
 
-TEST(CoverageBoxTest, EmptyAndFullBoxes) {
+TEST_P(CoverageBoxTest, EmptyAndFullBoxes) {
   const Camera camera = ImageOnly(40, 30);
   const Mesh sphere = Icosphere(1);
   std::mt19937 rng(2);
@@ -309,7 +322,7 @@ TEST(CoverageBoxTest, EmptyAndFullBoxes) {
   EXPECT_EQ(ExpectSameAsOldPath(camera, quad, corners, true, "quad"), 20 * 10);
 }
 
-TEST(CoverageBoxTest, RejectsMismatchedInputs) {
+TEST_P(CoverageBoxTest, RejectsMismatchedInputs) {
   const Camera camera = ImageOnly(40, 30);
   const Mesh sphere = Icosphere(1);
   const ClosedSurface surface(sphere.faces);
@@ -333,7 +346,7 @@ TEST(CoverageBoxTest, RejectsMismatchedInputs) {
   }
 }
 
-TEST(CoverageBoxTest, NoHeapAllocationOnceWarm) {
+TEST_P(CoverageBoxTest, NoHeapAllocationOnceWarm) {
   std::mt19937 rng(9);
   const Camera camera = ImageOnly(160, 120);
   const Mesh sphere = Icosphere(3);
@@ -362,8 +375,8 @@ class DdcBoundarySetsTest : public ::testing::Test {
   static void SetUpTestSuite() {
     if (!std::filesystem::exists(testing::DdcPath("ddc.character"))) return;
     character_ = new Character(LoadCharacter(testing::DdcPath("ddc.character")));
-    meshes_ = new std::vector<std::vector<Eigen::Vector3d>>(testing::PosedDdcMeshes(
-        *character_, testing::DdcPath("ddc.motion"), 3, 0.3, 17));
+    meshes_ = new std::vector<std::vector<Eigen::Vector3d>>(
+        testing::PosedDdcMeshes(*character_, testing::DdcPath("ddc.motion"), 3, 0.3, 17));
   }
   static void TearDownTestSuite() {
     delete character_;

@@ -112,8 +112,26 @@ TEST(Mvbl, RecoversPoseAndImprovesSilhouettesOnASyntheticSequence) {
   }
 }
 
+// Mean IoU (%) over the cameras of a surface's coverage with the sequence's masks.
+double MeanMaskIoU(const SmallDdcScene& scene, const std::vector<Eigen::Vector3d>& vertices,
+                   int frame) {
+  const Rig& rig = scene.sequence.rig();
+  Rasterizer rasterizer;
+  std::vector<Eigen::Vector2d> projected;
+  cv::Mat coverage;
+  double iou = 0;
+  for (int c = 0; c < rig.Size(); ++c) {
+    ProjectPoints(rig.cameras[c], vertices, &projected);
+    rasterizer.RenderCoverage(rig.cameras[c], scene.character.mesh.faces, projected, &coverage);
+    iou += MaskIoU(coverage, scene.sequence.ReadMask(c, frame)) / rig.Size();
+  }
+  return iou;
+}
+
 // The joint refinement lowers the joint energy it starts from on every frame (the trust region
-// only takes steps that do), moves the pose, and keeps the landmarks near the truth.
+// only takes steps that do), moves the pose, and brings the fit closer to the truth than the two
+// stages alone: higher IoU with the sequence's masks and a lower landmark error against the
+// ground truth.
 TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
   DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
   const SmallDdcScene scene =
@@ -131,9 +149,17 @@ TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
     EXPECT_GT(result.refinement_iterations, 1) << "frame " << frame;
     EXPECT_LT(result.refinement_cost_after, result.refinement_cost_before) << "frame " << frame;
     EXPECT_GT((result.dofs - stages.dofs).norm(), 0.0);
-    EXPECT_EQ(result.cost_after.size(), 5u);  // all five terms reported
-    EXPECT_LT(MeanLandmarkError(scene, refined.Landmarks(result), frame), 15.0)
-        << "frame " << frame;
+    EXPECT_EQ(result.cost_after.size(), 6u);  // all five terms and the pose prior reported
+    const double error_stages = MeanLandmarkError(scene, plain.Landmarks(stages), frame);
+    const double error_refined = MeanLandmarkError(scene, refined.Landmarks(result), frame);
+    const double iou_stages = MeanMaskIoU(scene, plain.Surface(stages), frame);
+    const double iou_refined = MeanMaskIoU(scene, refined.Surface(result), frame);
+    std::printf("frame %d: refinement: landmark error %.2f -> %.2f mm, IoU %.2f -> %.2f %%\n",
+                frame, error_stages, error_refined, iou_stages, iou_refined);
+    EXPECT_LT(error_refined, 15.0) << "frame " << frame;
+    // Measured: 4.9 -> 4.2 and 4.6 -> 3.8 mm, 98.4 -> 99.3 and 99.3 -> 99.4 %.
+    EXPECT_LT(error_refined, 0.95 * error_stages) << "frame " << frame;
+    EXPECT_GT(iou_refined, iou_stages + 0.05) << "frame " << frame;
     previous = std::make_unique<MvblFrameResult>(result);
   }
 }
