@@ -42,6 +42,7 @@ DEFINE_double(refine_keypoint_weight, deepcap::MvblOptions().refinement_keypoint
               "L_kp weight in the joint refinement");
 DEFINE_int32(deformation_iterations, deepcap::MvblOptions().deformation_iterations,
              "deformation stage: solver iterations per frame");
+DEFINE_bool(log_solver, false, "print Ceres' progress and reports of the sparse stages to stderr");
 DECLARE_string(dataset);
 DECLARE_string(cameras);
 DECLARE_string(frames);
@@ -74,6 +75,7 @@ int RunMvbl() {
   options.weights.silhouette = FLAGS_silhouette_weight;
   options.weights.arap = FLAGS_arap_weight;
   options.weights.keypoint_graph = FLAGS_keypoint_graph_weight;
+  options.log_solver = FLAGS_log_solver;
   if (!options.pose_stage && !options.deformation_stage)
     throw Error("--stages: expected pose, deform or pose,deform, found '" + FLAGS_stages + "'");
   EmbeddedGraph graph;

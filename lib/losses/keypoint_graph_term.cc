@@ -27,6 +27,8 @@ void KeypointGraphTerm::AddResidualBlocks(const TermContext& context, ResidualBl
   if (static_cast<int>(options_.landmark_weights.size()) != landmarks)
     throw Error("keypoint graph term: expected " + std::to_string(landmarks) +
                 " landmark weights, found " + std::to_string(options_.landmark_weights.size()));
+  cameras_ = context.rig.Size();
+  ObservationsChanged(context.observations);
   FrameParameters& parameters = context.state.parameters();
   for (int m = 0; m < landmarks; ++m) {
     const int g = context.graph->landmark_node[m];
@@ -36,6 +38,17 @@ void KeypointGraphTerm::AddResidualBlocks(const TermContext& context, ResidualBl
     sink->Add(MakeKeypointGraphCost(context.state, context.observations, m, options_.weight,
                                     &options_.landmark_weights[m], options_.couple_pose),
               nullptr, blocks);
+  }
+}
+
+void KeypointGraphTerm::ObservationsChanged(const FrameObservations& observations) {
+  const size_t landmarks = options_.landmark_weights.size();
+  bool ok = static_cast<int>(observations.keypoints.size()) == cameras_;
+  for (size_t c = 0; ok && c < observations.keypoints.size(); ++c)
+    ok = observations.keypoints[c].size() == landmarks;
+  if (!ok) {
+    throw Error("keypoint graph term: expected " + std::to_string(landmarks) +
+                " detections for each of " + std::to_string(cameras_) + " cameras");
   }
 }
 

@@ -22,10 +22,12 @@ class KeypointGraphTerm final : public EnergyTerm {
   unsigned parameter_groups() const override;
   ModelNeeds needs() const override;
   void AddResidualBlocks(const TermContext& context, ResidualBlockSink* sink) override;
+  void ObservationsChanged(const FrameObservations& observations) override;
   void SetLandmarkWeights(const std::vector<double>& lambda) override;
 
  private:
   KeypointGraphTermOptions options_;
+  int cameras_ = 0;
 };
 
 }  // namespace deepcap

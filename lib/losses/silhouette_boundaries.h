@@ -4,10 +4,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "model/camera.h"
 #include "model/mesh.h"
+#include "render/boundary_vertices.h"
 #include "render/rasterizer.h"
 
 namespace deepcap {
@@ -19,7 +21,8 @@ struct BoundaryOptions {
 
 class SilhouetteBoundaries final {
  public:
-  // Projects `vertices_in_world` into every camera of `rig` and finds B_c.
+  // Projects `vertices_in_world` into every camera of `rig` and finds B_c (the same mesh every
+  // time: the boundary finder is built for its faces at the first call).
   void Update(const Rig& rig, const Mesh& mesh, const std::vector<Eigen::Vector3d>& vertices_in_world,
               const BoundaryOptions& options);
 
@@ -32,7 +35,8 @@ class SilhouetteBoundaries final {
   std::vector<std::vector<double>> vertex_depth_;
   std::vector<std::vector<int>> boundary_;
   std::vector<std::vector<unsigned char>> flags_;
-  cv::Mat coverage_;
+  std::unique_ptr<BoundaryVertexFinder> finder_;  // for the first mesh seen
+  const Mesh* finder_mesh_ = nullptr;
   Rasterizer rasterizer_;
   RasterBuffers buffers_;
 };

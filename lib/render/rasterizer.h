@@ -120,9 +120,11 @@ class ClosedSurface {
 //    or AVX2 where the processor has it), large ones by RenderCoverage's scan-line walker;
 //  - contours, when a closed ClosedSurface of the faces is given and every projection is finite
 //    and within 2^20 px: only the edges where the orientation of the projected faces flips
-//    (the silhouette and the folds) are walked, and each row is filled between their crossings.
-//    Exact by the argument in rasterizer.cc (CoverageBox::DrawContours); about 10 times fewer
-//    operations than the triangles on the DDC actor.
+//    (the silhouette and the folds, about 1000 of the DDC actor's 16 536) are walked; each
+//    crossing adds +-1 at its column, and a prefix sum along each row gives the number of
+//    front-facing triangles over each pixel, covered where it is >= 1. Exact by the argument in
+//    rasterizer.cc (above CoverageBox::DrawContours). On the DDC actor in 14 cameras, one core:
+//    1.75 ms against 5.4 ms for the triangles and 17 ms for RenderCoverage + FindBoundaryVertices.
 class CoverageBox {
  public:
   // Face indices must be valid for `projected` (not checked: hot path); triangles with a

@@ -287,6 +287,12 @@ TEST_P(CoverageBoxTest, FallsBackToTrianglesWhenContoursDoNotApply) {
   std::vector<Eigen::Vector2d> far = p;
   far[7] = Eigen::Vector2d(3e6, 20);
   ExpectSameAsOldPath(camera, sphere.faces, far, false, "far vertex");
+  // A crumpled surface whose rows are crossed 255 times or more: the count of front triangles
+  // could wrap in a byte, so the triangles instead.
+  const Mesh fine = Icosphere(4);
+  const std::vector<Eigen::Vector2d> crumpled =
+      LatticeProjection(static_cast<int>(fine.vertices.size()), -10, 300, -5, 25, 0.5, &rng);
+  ExpectSameAsOldPath(ImageOnly(290, 20), fine.faces, crumpled, false, "crumpled");
   // An open surface (a hemisphere's worth of faces).
   std::vector<Eigen::Vector3i> open;
   for (const Eigen::Vector3i& f : sphere.faces)
