@@ -7,8 +7,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <condition_variable>
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -30,9 +30,9 @@ struct EnergySample {
 };
 
 struct BatchEvaluation {
-  Eigen::VectorXd costs;       // per sample
-  Eigen::MatrixXd gradients;   // sample-major: row s is sample s's gradient over the groups
-  Eigen::MatrixXd term_costs;  // samples x terms
+  Eigen::VectorXd costs;            // per sample
+  Eigen::MatrixXd gradients;        // sample-major: row s is sample s's gradient over the groups
+  Eigen::MatrixXd term_costs;       // samples x terms
   std::vector<std::string> errors;  // per sample; empty when it evaluated
   bool ok() const;
 };

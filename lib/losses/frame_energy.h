@@ -29,8 +29,7 @@ class FrameEnergy {
   // References must outlive the energy; `observations` is copied. `graph` may be null when no
   // term needs one.
   FrameEnergy(const Character& character, const EmbeddedGraph* graph, const Rig& rig,
-              const FrameObservations& observations,
-              std::vector<std::unique_ptr<EnergyTerm>> terms,
+              const FrameObservations& observations, std::vector<std::unique_ptr<EnergyTerm>> terms,
               const FrameStateOptions& state_options = {});
   // The built-in terms selected by `terms` (LossTerm bits), see loss_terms.h.
   FrameEnergy(const Character& character, const EmbeddedGraph* graph, const Rig& rig,

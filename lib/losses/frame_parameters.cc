@@ -27,8 +27,8 @@ void FrameParameters::SetDeformation(const std::vector<double>& node_euler,
   const size_t size = 3 * static_cast<size_t>(num_nodes_);
   for (const std::vector<double>* values : {&node_euler, &node_translation}) {
     if (!values->empty() && values->size() != size) {
-      throw Error("FrameParameters: expected " + std::to_string(size) +
-                  " node values, found " + std::to_string(values->size()));
+      throw Error("FrameParameters: expected " + std::to_string(size) + " node values, found " +
+                  std::to_string(values->size()));
     }
   }
   auto copy = [&](const std::vector<double>& from, double* to) {

@@ -34,7 +34,9 @@ class FrameParameters final {
 
   Eigen::Map<Eigen::VectorXd> dofs() { return {dofs_block(), num_dofs_}; }
   Eigen::Map<const Eigen::VectorXd> dofs() const { return {dofs_block(), num_dofs_}; }
-  Eigen::Map<Eigen::Vector3d> translation() { return Eigen::Map<Eigen::Vector3d>(translation_block()); }
+  Eigen::Map<Eigen::Vector3d> translation() {
+    return Eigen::Map<Eigen::Vector3d>(translation_block());
+  }
   Eigen::Map<const Eigen::Vector3d> translation() const {
     return Eigen::Map<const Eigen::Vector3d>(translation_block());
   }

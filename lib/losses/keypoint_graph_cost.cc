@@ -1,6 +1,5 @@
 #include "losses/keypoint_graph_cost.h"
 
-
 #include "core/error.h"
 #include "core/rotation.h"
 
@@ -44,9 +43,9 @@ class KeypointGraphCost final : public ceres::CostFunction {
                               state_.graph()->node_position[node_] +
                               Eigen::Map<const Eigen::Vector3d>(parameters[1]);
     const RigidTransformd& skinning = state_.node_skinning(node_);
-    const Eigen::Vector3d t = with_pose_ ? Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(
-                                               parameters[3]))
-                                         : Eigen::Vector3d(state_.parameters().translation());
+    const Eigen::Vector3d t =
+        with_pose_ ? Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(parameters[3]))
+                   : Eigen::Vector3d(state_.parameters().translation());
     const Eigen::Vector3d m = skinning.rotation * y + skinning.translation + t;
     const int rows = num_residuals();
     Eigen::Matrix<double, Eigen::Dynamic, 3>& dr_dm = GetScratch().dr_dm;
@@ -74,7 +73,8 @@ class KeypointGraphCost final : public ceres::CostFunction {
       const Eigen::Matrix3d dm_da = skinning.rotation * dy_da;
       Eigen::Map<RowMajor>(jacobians[0], rows, 3).noalias() = dr_dm * dm_da;
     }
-    if (jacobians[1]) Eigen::Map<RowMajor>(jacobians[1], rows, 3).noalias() = dr_dm * skinning.rotation;
+    if (jacobians[1])
+      Eigen::Map<RowMajor>(jacobians[1], rows, 3).noalias() = dr_dm * skinning.rotation;
     if (!with_pose_) return true;
     if (jacobians[2]) {
       Eigen::Matrix<double, 3, Eigen::Dynamic>& dm_ddofs = GetScratch().dm_ddofs;

@@ -54,8 +54,9 @@ void KeypointGraphTerm::ObservationsChanged(const FrameObservations& observation
 
 void KeypointGraphTerm::SetLandmarkWeights(const std::vector<double>& lambda) {
   if (!options_.landmark_weights.empty() && lambda.size() != options_.landmark_weights.size())
-    throw Error("keypoint graph term: expected " + std::to_string(options_.landmark_weights.size()) +
-                " landmark weights, found " + std::to_string(lambda.size()));
+    throw Error("keypoint graph term: expected " +
+                std::to_string(options_.landmark_weights.size()) + " landmark weights, found " +
+                std::to_string(lambda.size()));
   for (double l : lambda)
     if (!(l >= 0.0) || !std::isfinite(l))
       throw Error("keypoint graph term: expected finite non-negative landmark weights");

@@ -13,9 +13,9 @@ void KeypointTerm::AddResidualBlocks(const TermContext& context, ResidualBlockSi
   options.weight = options_.weight;
   options.translation = options_.translation;
   options.world_from_model = context.observations.world_from_model;
-  auto cost = std::make_unique<KeypointCost>(context.character.skeleton,
-                                             context.character.landmarks, context.rig,
-                                             context.observations, options);
+  auto cost =
+      std::make_unique<KeypointCost>(context.character.skeleton, context.character.landmarks,
+                                     context.rig, context.observations, options);
   if (!options_.landmark_weights.empty()) cost->SetLandmarkWeights(options_.landmark_weights);
   cost_ = cost.get();
   FrameParameters& parameters = context.state.parameters();

@@ -36,8 +36,10 @@ std::unique_ptr<EnergyTerm> MakeArap(const LossWeights& w, const LossLayout& l) 
 
 // The registry: one line per built-in term.
 constexpr std::pair<LossTerm, TermFactory> kRegistry[] = {
-    {kKeypointTerm, MakeKeypoint},           {kLimitTerm, MakeLimit},
-    {kSilhouetteTerm, MakeSilhouette},       {kKeypointGraphTerm, MakeKeypointGraph},
+    {kKeypointTerm, MakeKeypoint},
+    {kLimitTerm, MakeLimit},
+    {kSilhouetteTerm, MakeSilhouette},
+    {kKeypointGraphTerm, MakeKeypointGraph},
     {kArapTerm, MakeArap},
 };
 

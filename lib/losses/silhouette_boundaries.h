@@ -15,7 +15,7 @@
 namespace deepcap {
 
 struct BoundaryOptions {
-  bool depth_aware = false;         // drop boundary vertices hidden by other surfaces
+  bool depth_aware = false;  // drop boundary vertices hidden by other surfaces
   double depth_tolerance_mm = 20.0;
 };
 
@@ -23,7 +23,8 @@ class SilhouetteBoundaries final {
  public:
   // Projects `vertices_in_world` into every camera of `rig` and finds B_c (the same mesh every
   // time: the boundary finder is built for its faces at the first call).
-  void Update(const Rig& rig, const Mesh& mesh, const std::vector<Eigen::Vector3d>& vertices_in_world,
+  void Update(const Rig& rig, const Mesh& mesh,
+              const std::vector<Eigen::Vector3d>& vertices_in_world,
               const BoundaryOptions& options);
 
   const std::vector<Eigen::Vector2d>& projected(int camera) const { return projected_[camera]; }

@@ -21,7 +21,8 @@ void SilhouetteTerm::Check(const FrameObservations& observations, int cameras) c
   if (static_cast<int>(observations.distance_fields.size()) != cameras)
     throw Error("silhouette term: expected one mask (distance field) per camera");
   if (options_.data_to_model && static_cast<int>(observations.contours.size()) != cameras)
-    throw Error("silhouette term: the data-to-model pull needs the masks' contours for every camera");
+    throw Error(
+        "silhouette term: the data-to-model pull needs the masks' contours for every camera");
 }
 
 void SilhouetteTerm::AddResidualBlocks(const TermContext& context, ResidualBlockSink* sink) {

@@ -226,9 +226,9 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
   if (observations.distance_fields.size() != static_cast<size_t>(rig_.Size()))
     throw Error("mvbl: the deformation stage needs one mask per camera");
   if (!deformation_energy_) {
-    deformation_energy_ = std::make_unique<FrameEnergy>(
-        character_, graph_, rig_, observations, options_.weights, kDeformationTerms,
-        options_.layout);
+    deformation_energy_ =
+        std::make_unique<FrameEnergy>(character_, graph_, rig_, observations, options_.weights,
+                                      kDeformationTerms, options_.layout);
   }
   FrameEnergy& energy = *deformation_energy_;
   energy.SetObservations(observations);
@@ -261,9 +261,8 @@ void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFram
       refinement_prior_ = prior.get();
       terms.push_back(std::move(prior));
     }
-    refinement_energy_ =
-        std::make_unique<FrameEnergy>(character_, graph_, rig_, refinement_observations_,
-                                      std::move(terms), StateOptions(layout));
+    refinement_energy_ = std::make_unique<FrameEnergy>(
+        character_, graph_, rig_, refinement_observations_, std::move(terms), StateOptions(layout));
     FrameEnergy& energy = *refinement_energy_;
     // The DOFs no landmark moves (wrists, fingers, face) are free here: the silhouettes see them,
     // and the prior towards the pose stage's values keeps them from drifting.

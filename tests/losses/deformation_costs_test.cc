@@ -7,8 +7,8 @@
 #include <random>
 #include <thread>
 
-#include "losses/ddc_frame_scene.h"
 #include "losses/arap_cost.h"
+#include "losses/ddc_frame_scene.h"
 #include "losses/frame_energy.h"
 #include "losses/keypoint_graph_cost.h"
 #include "losses/silhouette_cost.h"
@@ -202,7 +202,8 @@ TEST_F(DeformationCostsTest, CostPerTermSumsToTheTotalInBothSilhouetteLayouts) {
                        layout);
     energy.state().parameters().dofs() = *pose_;
     std::copy(euler.begin(), euler.end(), energy.state().parameters().node_euler().begin());
-    std::copy(translation.begin(), translation.end(), energy.state().parameters().node_translation().begin());
+    std::copy(translation.begin(), translation.end(),
+              energy.state().parameters().node_translation().begin());
     const std::map<std::string, double> costs = energy.CostPerTerm();
     ASSERT_EQ(costs.size(), 3u);
     double sum = 0;
@@ -317,8 +318,9 @@ TEST_F(DeformationCostsTest, PoseCoupledJacobiansMatchFiniteDifferences) {
     const int g = graph_->landmark_node[m];
     const std::unique_ptr<ceres::CostFunction> cost =
         MakeKeypointGraphCost(state, observations, m, 1.5, &kHalf, /*with_pose=*/true);
-    const std::vector<const double*> p = {&state.parameters().node_euler()[3 * g], &state.parameters().node_translation()[3 * g],
-                                          state.parameters().dofs_block(), state.parameters().translation_block()};
+    const std::vector<const double*> p = {
+        &state.parameters().node_euler()[3 * g], &state.parameters().node_translation()[3 * g],
+        state.parameters().dofs_block(), state.parameters().translation_block()};
     check(*cost, p, 2, "keypoint graph " + std::to_string(m));
     const std::unique_ptr<ceres::CostFunction> plain =
         MakeKeypointGraphCost(state, observations, m, 1.5, &kHalf);
@@ -398,7 +400,8 @@ TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) 
     const std::unique_ptr<ceres::CostFunction> kpg =
         MakeKeypointGraphCost(state, observations, m, 1.5, &kHalf);
     const int g = graph_->landmark_node[m];
-    const double* kpg_parameters[2] = {&state.parameters().node_euler()[3 * g], &state.parameters().node_translation()[3 * g]};
+    const double* kpg_parameters[2] = {&state.parameters().node_euler()[3 * g],
+                                       &state.parameters().node_translation()[3 * g]};
     const std::vector<const ceres::Manifold*> manifolds = NoManifolds(*kpg);
     ceres::GradientChecker kpg_checker(kpg.get(), &manifolds, numeric);
     ceres::GradientChecker::ProbeResults results;
@@ -407,7 +410,8 @@ TEST_F(DeformationCostsTest, KeypointGraphAndArapGradientCheckerAtRandomPoints) 
     const int e = std::uniform_int_distribution<int>(0, graph_->NumEdges() - 1)(rng);
     const int k = graph_->edges[e][0], l = graph_->edges[e][1];
     const std::unique_ptr<ceres::CostFunction> arap = MakeArapCost(*graph_, k, l);
-    const double* arap_parameters[3] = {&state.parameters().node_euler()[3 * k], &state.parameters().node_translation()[3 * k],
+    const double* arap_parameters[3] = {&state.parameters().node_euler()[3 * k],
+                                        &state.parameters().node_translation()[3 * k],
                                         &state.parameters().node_translation()[3 * l]};
     const std::vector<const ceres::Manifold*> arap_manifolds = NoManifolds(*arap);
     ceres::GradientChecker arap_checker(arap.get(), &arap_manifolds, numeric);

@@ -47,7 +47,8 @@ class ToyTerm final : public EnergyTerm {
 };
 
 void ToyTerm::AddResidualBlocks(const TermContext& context, ResidualBlockSink* sink) {
-  sink->Add(std::make_unique<Cost>(this), nullptr, {context.state.parameters().translation_block()});
+  sink->Add(std::make_unique<Cost>(this), nullptr,
+            {context.state.parameters().translation_block()});
 }
 
 class FrameEnergyTest : public ::testing::Test {
@@ -98,7 +99,8 @@ class FrameEnergyTest : public ::testing::Test {
 
   // The value behind entry i of a gradient over `groups` (FrameParameters' layout).
   static double* ValueAt(FrameParameters* p, unsigned groups, int i) {
-    for (ParameterGroup g : {kDofsGroup, kTranslationGroup, kNodeEulerGroup, kNodeTranslationGroup}) {
+    for (ParameterGroup g :
+         {kDofsGroup, kTranslationGroup, kNodeEulerGroup, kNodeTranslationGroup}) {
       const int size = p->GroupsSize(g);
       if (!(groups & g)) continue;
       if (i < size) {
@@ -186,8 +188,7 @@ TEST_F(FrameEnergyTest, MvblDeformationStageGradientMatchesCentralDifferences) {
   weights.arap = 0.1;
   LossLayout layout;
   layout.silhouette_rows = 4;
-  FrameEnergy energy(character(), graph(), rig(), observations, weights, kDeformationTerms,
-                     layout);
+  FrameEnergy energy(character(), graph(), rig(), observations, weights, kDeformationTerms, layout);
   Perturb(&rng, t, &energy);
   ExpectGradientMatches(&energy, kDeformationGroups, DeformationEntries(&energy, 0), 10, &rng);
 }
@@ -356,8 +357,8 @@ TEST_F(FrameEnergyTest, EvaluateAndRetargetDoNotAllocateOnceWarm) {
   Perturb(&rng, t_a, &pose);
   Perturb(&rng, t_a, &deformation);
   Eigen::VectorXd gradient;
-  for (const auto& [energy, groups] :
-       {std::pair{&pose, unsigned{kDofsGroup}}, std::pair{&deformation, unsigned{kDeformationGroups}}}) {
+  for (const auto& [energy, groups] : {std::pair{&pose, unsigned{kDofsGroup}},
+                                       std::pair{&deformation, unsigned{kDeformationGroups}}}) {
     for (int warm = 0; warm < 2; ++warm) {
       energy->SetObservations(warm ? a : b);
       energy->Evaluate(groups, &gradient);

@@ -18,7 +18,6 @@
 #include "losses/keypoint_scene.h"
 #include "test_data.h"
 
-
 namespace deepcap {
 namespace {
 
