@@ -97,6 +97,19 @@ class FrameEnergyTest : public ::testing::Test {
     for (double& t : p.node_translation()) t = 5.0 * n(*rng);
   }
 
+  // All five terms coupled to the pose, as the joint refinement builds them, and the DOF prior.
+  std::unique_ptr<FrameEnergy> JointEnergy(const FrameObservations& observations) const {
+    LossLayout layout;
+    layout.couple_pose = true;
+    std::vector<std::unique_ptr<EnergyTerm>> terms =
+        MakeTerms(kPoseTerms | kDeformationTerms, LossWeights(), layout);
+    auto prior = std::make_unique<PosePriorTerm>(100.0);
+    prior->SetTarget(scene_->pose);
+    terms.push_back(std::move(prior));
+    return std::make_unique<FrameEnergy>(character(), graph(), rig(), observations,
+                                         std::move(terms), StateOptions(layout));
+  }
+
   // The value behind entry i of a gradient over `groups` (FrameParameters' layout).
   static double* ValueAt(FrameParameters* p, unsigned groups, int i) {
     for (ParameterGroup g :
@@ -197,18 +210,12 @@ TEST_F(FrameEnergyTest, JointRefinementGradientMatchesCentralDifferences) {
   std::mt19937 rng(3);
   Eigen::Vector3d t;
   const FrameObservations observations = Sample(&rng, -1, 3.0, &t);
-  LossLayout layout;
-  layout.couple_pose = true;
-  std::vector<std::unique_ptr<EnergyTerm>> terms =
-      MakeTerms(kPoseTerms | kDeformationTerms, LossWeights(), layout);
-  terms.push_back(std::make_unique<PosePriorTerm>(100.0));
-  FrameEnergy energy(character(), graph(), rig(), observations, std::move(terms),
-                     StateOptions(layout));
-  Perturb(&rng, t, &energy);
+  const std::unique_ptr<FrameEnergy> energy = JointEnergy(observations);
+  Perturb(&rng, t, energy.get());
   const int dofs = character().skeleton.NumDofs();
-  std::vector<int> entries = DeformationEntries(&energy, dofs + 3);
+  std::vector<int> entries = DeformationEntries(energy.get(), dofs + 3);
   for (int i : {0, 4, 9, dofs, dofs + 1, dofs + 2}) entries.push_back(i);
-  ExpectGradientMatches(&energy, kAllGroups, entries, 20, &rng);
+  ExpectGradientMatches(energy.get(), kAllGroups, entries, 20, &rng);
 }
 
 TEST_F(FrameEnergyTest, PoseTrainingGradientMatchesCentralDifferences) {
@@ -240,16 +247,8 @@ TEST_F(FrameEnergyTest, CostPerTermSumsToEvaluateAndToTheSolvedProblem) {
   std::mt19937 rng(6);
   Eigen::Vector3d t;
   const FrameObservations observations = Sample(&rng, -1, 3.0, &t);
-  LossLayout layout;
-  layout.couple_pose = true;
-  layout.silhouette_rows = 4;
-  std::vector<std::unique_ptr<EnergyTerm>> terms =
-      MakeTerms(kPoseTerms | kDeformationTerms, LossWeights(), layout);
-  auto prior = std::make_unique<PosePriorTerm>(100.0);
-  prior->SetTarget(scene_->pose);
-  terms.push_back(std::move(prior));
-  FrameEnergy energy(character(), graph(), rig(), observations, std::move(terms),
-                     StateOptions(layout));
+  const std::unique_ptr<FrameEnergy> joint = JointEnergy(observations);
+  FrameEnergy& energy = *joint;
   Perturb(&rng, t, &energy);
   const std::map<std::string, double> costs = energy.CostPerTerm();
   ASSERT_EQ(costs.size(), 6u);
