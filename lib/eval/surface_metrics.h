@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "io/mask_iou.h"  // MaskIoU, the per-camera measure
+#include "render/mask_iou.h"  // MaskIoU, the per-camera measure
 #include "model/camera.h"
 #include "render/rasterizer.h"
 

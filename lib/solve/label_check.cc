@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "io/mask_iou.h"
+#include "render/mask_iou.h"
 #include "losses/observations.h"
 #include "model/landmarks.h"
 #include "render/rasterizer.h"

@@ -16,7 +16,7 @@
 #include "io/bvh.h"
 #include "io/character_io.h"
 #include "io/deformation_io.h"
-#include "io/mask_iou.h"
+#include "render/mask_iou.h"
 #include "io/mesh_io.h"
 #include "io/openpose.h"
 #include "io/points_json.h"

@@ -1,4 +1,4 @@
-#include "io/mask_iou.h"
+#include "render/mask_iou.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Agreement of two foreground masks (CV_8U, non-zero = foreground: the sequence layout's masks,
 // rendered coverage): the one IoU of evaluation, label checks and the synthesiser's statistics.
-// It lives in io, the lowest layer with OpenCV, so that eval, solve and synth all reach it.
+// It lives in render, with the masks it compares, below eval, solve and synth.
 #pragma once
 
 #include <opencv2/core.hpp>
