@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)  # to cap the OpenMP threads of SuiteSparse and OpenBLAS
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(Torch REQUIRED)  # lib/learn only: each translation unit with torch is slow to build
 
 # Where the shared data lives (../shared from the project root); tests skip when absent.
 set(DEEPCAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder")
