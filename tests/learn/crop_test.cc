@@ -1,0 +1,69 @@
+#include "learn/crop.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace deepcap {
+namespace {
+
+TEST(Crop, BoxHoldsTheDetectionsWithTheMargin) {
+  // Detections spanning x 100..300, y 50..450 (one below the threshold, one not finite).
+  const std::vector<Eigen::Vector3d> detections = {
+      {100, 200, 0.9}, {300, 50, 0.5}, {200, 450, 1.0}, {900, 900, 0.2}, {NAN, 10, 0.9}};
+  CropBox box;
+  ASSERT_TRUE(CropAroundDetections(detections, 0.25, 0.4, &box));
+  EXPECT_DOUBLE_EQ(box.size, 400 * 1.25);
+  EXPECT_DOUBLE_EQ(box.x0 + box.size / 2, 200);  // centred on the bounding box
+  EXPECT_DOUBLE_EQ(box.y0 + box.size / 2, 250);
+  // The box's edges map to the crop's edges, its centre to the crop's centre.
+  const Eigen::Vector2d centre = box.ToCrop({200, 250}, 128);
+  EXPECT_NEAR(centre.x(), 63.5, 1e-12);
+  EXPECT_NEAR(centre.y(), 63.5, 1e-12);
+  EXPECT_NEAR(box.ToCrop({box.x0, box.y0}, 128).x(), -0.5, 1e-12);
+  EXPECT_NEAR(box.ToCrop({box.x0 + box.size, box.y0}, 128).x(), 127.5, 1e-12);
+  EXPECT_FALSE(CropAroundDetections({{1, 2, 0.1}}, 0.2, 0.4, &box));
+}
+
+TEST(Crop, ImageLandsWhereToCropSaysAndTheBackgroundIsBlack) {
+  // A white dot at (300, 200) in a grey image; the mask keeps a disc around it.
+  cv::Mat image(400, 500, CV_8UC3, cv::Scalar(90, 90, 90));
+  cv::circle(image, cv::Point(300, 200), 3, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::Mat mask = cv::Mat::zeros(image.size(), CV_8U);
+  cv::circle(mask, cv::Point(300, 200), 40, cv::Scalar(255), cv::FILLED);
+  CropBox box{220, 150, 160};
+  const cv::Mat crop = CropImage(image, mask, box, 64);
+  ASSERT_EQ(crop.size(), cv::Size(64, 64));
+  const Eigen::Vector2d dot = box.ToCrop({300, 200}, 64);
+  const cv::Vec3b at = crop.at<cv::Vec3b>(static_cast<int>(std::lround(dot.y())),
+                                          static_cast<int>(std::lround(dot.x())));
+  EXPECT_GT(at[0], 200);
+  EXPECT_EQ(crop.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));    // masked out
+  const Eigen::Vector2d inside = box.ToCrop({300, 225}, 64);  // grey, inside the mask
+  EXPECT_EQ(crop.at<cv::Vec3b>(static_cast<int>(inside.y()), static_cast<int>(inside.x())),
+            cv::Vec3b(90, 90, 90));
+  EXPECT_THROW(CropImage(image, cv::Mat::zeros(3, 3, CV_8U), box, 64), Error);
+}
+
+TEST(Crop, JitterIsSeededKeepsTheBackgroundAndChangesColours) {
+  cv::Mat image(32, 32, CV_8UC3, cv::Scalar(40, 120, 200));
+  image(cv::Rect(0, 0, 8, 8)) = cv::Scalar(0, 0, 0);  // background
+  cv::Mat a = image.clone(), b = image.clone(), c = image.clone();
+  std::mt19937 one(7), same(7), other(8);
+  JitterColours(ColourJitter(), &one, &a);
+  JitterColours(ColourJitter(), &same, &b);
+  JitterColours(ColourJitter(), &other, &c);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a, image, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::countNonZero(a(cv::Rect(0, 0, 8, 8)).reshape(1)), 0);
+  // No jitter: the image is unchanged but for rounding.
+  cv::Mat d = image.clone();
+  JitterColours(ColourJitter{0, 0, 0, 0}, &one, &d);
+  EXPECT_LE(cv::norm(d, image, cv::NORM_INF), 2.0);
+}
+
+}  // namespace
+}  // namespace deepcap
