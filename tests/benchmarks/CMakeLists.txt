@@ -3,7 +3,8 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.c
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE deepcap_solve deepcap_synth deepcap_eval benchmark::benchmark
+  target_link_libraries(${name} PRIVATE deepcap_solve deepcap_synth deepcap_eval deepcap_learn
+                                        benchmark::benchmark
                                         OpenMP::OpenMP_CXX)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_definitions(${name} PRIVATE DEEPCAP_SHARED_DIR="${DEEPCAP_SHARED_DIR}"

@@ -1,0 +1,101 @@
+// A PoseNet training step on the CPU, split into the network (forward, backward, Adam) and the
+// bridge (the Ceres energies of the batch through the EnergyPool, both threads): DDC actor,
+// 14 cameras, L_kp with the global alignment + L_limit, batch 32, random images.
+// Arguments: the input size (128, the CPU default; 256, the paper's) and the backbone depth.
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <random>
+#include <thread>
+
+#include "learn/energy_bridge.h"
+#include "learn/posenet.h"
+#include "losses/ddc_frame_scene.h"
+#include "losses/keypoint_scene.h"
+
+namespace deepcap {
+namespace {
+
+constexpr int kBatch = 32;
+
+struct Batch {
+  std::vector<FrameObservations> observations;
+  std::vector<EnergySample> samples;
+  std::unique_ptr<EnergyPool> pool;
+  BridgeLayout layout;
+  std::vector<double> mean;
+};
+
+const Batch& TheBatch() {
+  static const Batch batch = [] {
+    Batch b;
+    const testing::DdcFrameScene& scene = *testing::DdcFrameScene::Get();
+    std::mt19937 rng(1);
+    const std::vector<Eigen::Vector3d> landmarks =
+        testing::PosedLandmarks(*scene.character, scene.pose);
+    for (int s = 0; s < kBatch; ++s) {
+      FrameObservations o = testing::Detect(*scene.rig, landmarks, 2.0, 0.1, &rng);
+      o.world_from_model = ModelFrameOfCamera(scene.rig->cameras[s % scene.rig->Size()]);
+      b.observations.push_back(std::move(o));
+    }
+    for (const FrameObservations& o : b.observations) b.samples.push_back({&o});
+    LossLayout layout;
+    layout.keypoint_translation = KeypointTranslation::kGlobalAlignment;
+    const int threads = std::max(1u, std::thread::hardware_concurrency());
+    b.pool = std::make_unique<EnergyPool>(
+        [&scene, layout, &b] {
+          return std::make_unique<FrameEnergy>(*scene.character, nullptr, *scene.rig,
+                                               b.observations[0], LossWeights(), kPoseTerms,
+                                               layout);
+        },
+        threads);
+    b.layout.indices = RegressedDofs(scene.character->skeleton);
+    for (int d : b.layout.indices) b.mean.push_back(scene.pose[d]);
+    return b;
+  }();
+  return batch;
+}
+
+void BM_PoseNetTrainingStep(benchmark::State& state) {
+  if (!testing::DdcFrameScene::Get()) {
+    state.SkipWithError("shared DDC data not found");
+    return;
+  }
+  torch::set_num_threads(std::max(1u, std::thread::hardware_concurrency()));
+  const int input = static_cast<int>(state.range(0));
+  const ResNetDepth depth = state.range(1) == 50 ? ResNetDepth::k50 : ResNetDepth::k18;
+  const Batch& batch = TheBatch();
+  torch::manual_seed(1);
+  PoseNet net(depth, 64, batch.mean);
+  torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(1e-4));
+  const torch::Tensor images = torch::randn({kBatch, 3, input, input});
+  double bridge_seconds = 0, total_seconds = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    optimiser.zero_grad();
+    const torch::Tensor outputs = net->forward(images);
+    const auto bridge_start = std::chrono::steady_clock::now();
+    const torch::Tensor loss = EnergyLoss(outputs, batch.samples, batch.layout, batch.pool.get());
+    bridge_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - bridge_start).count();
+    loss.backward();  // the bridge's backward is a multiplication by the saved J^T r
+    optimiser.step();
+    total_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  state.counters["images_per_s"] =
+      benchmark::Counter(kBatch * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["bridge_share"] = bridge_seconds / total_seconds;
+  state.SetLabel(at::hasMKLDNN() ? "oneDNN" : "no oneDNN");
+}
+BENCHMARK(BM_PoseNetTrainingStep)
+    ->Args({128, 18})
+    ->Args({256, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5.0);
+
+}  // namespace
+}  // namespace deepcap
+
+BENCHMARK_MAIN();
