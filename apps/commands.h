@@ -27,6 +27,8 @@ int RunMvbl();
 int RunMerge();
 int RunCheckLabels();
 int RunEval();
+int RunTrain();
+int RunInfer();
 
 // The per-frame sparse Cholesky (SuiteSparse, OpenBLAS) runs faster on one thread than with
 // OpenMP threads spinning against each other on a small machine: one thread unless the user set

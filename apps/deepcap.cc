@@ -37,6 +37,10 @@ const Command kCommands[] = {
     {"check-labels", RunCheckLabels,
      "flag suspicious training labels (detections, swaps, missing persons, masks, calibration)"},
     {"merge", RunMerge, "join the outputs of mvbl shards (--inputs=DIR,DIR,... --out=DIR)"},
+    {"train", RunTrain,
+     "train PoseNet on a sequence with weak multi-view supervision through the Ceres losses"},
+    {"infer", RunInfer,
+     "monocular capture with a trained PoseNet run from one camera (--run, --input_camera)"},
     {"build-graph", RunBuildGraph,
      "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},
 };

@@ -1,5 +1,5 @@
 # Layers in dependency order: core <- model <- io <- layers <- render <- {losses, synth}
-# <- solve, eval; learn (the only layer with LibTorch) sits on losses.
+# <- solve, eval; learn (the only layer with LibTorch) sits on solve.
 # Each layer only links the layers before it.
 function(deepcap_layer name)
   cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
@@ -26,6 +26,6 @@ deepcap_layer(losses DEPS deepcap_render Ceres::ceres)
 deepcap_layer(synth DEPS deepcap_render)
 deepcap_layer(solve DEPS deepcap_losses)
 deepcap_layer(eval DEPS deepcap_render)
-deepcap_layer(learn DEPS deepcap_losses ${TORCH_LIBRARIES})
+deepcap_layer(learn DEPS deepcap_solve opencv_imgcodecs ${TORCH_LIBRARIES})
 # Lets readers find the project's own data (default landmark files) from any working directory.
 target_compile_definitions(deepcap_io PRIVATE DEEPCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -26,7 +26,7 @@ deepcap_layer_tests(losses losses Ceres::ceres)
 deepcap_layer_tests(synth synth)
 deepcap_layer_tests(solve solve deepcap_synth deepcap_eval OpenMP::OpenMP_CXX)
 deepcap_layer_tests(eval eval deepcap_synth)
-deepcap_layer_tests(learn learn)
+deepcap_layer_tests(learn learn deepcap_synth)
 
 add_subdirectory(benchmarks)
 

@@ -1,6 +1,7 @@
 // PoseNet (Sec. 3.2): a ResNet backbone and one fully connected layer to the DOFs MVBL solves
 // (theta and the root rotation alpha). alpha is parametrised by the skeleton's own root Euler
-// DOFs, read relative to the input camera (the energy's world_from_model = R_c'^T): the losses'
+// DOFs, read relative to the input camera (the energy's world_from_model = R_c'^T, with the
+// half turn of ModelFrameOfCamera that stands the rest pose upright before the camera): the losses'
 // Jacobians are then the network's output gradient as they are, and the head stays linear in
 // the DOF units the limits are written in. Prismatic DOFs (the root translation, which the global
 // alignment replaces, and the bone scales) are not outputs: they stay at the rest values.

@@ -25,17 +25,22 @@ struct FrameObservations {
   // term; empty when that term is off.
   std::vector<std::vector<Eigen::Vector2d>> contours;
   // The model is posed as world_from_model * (posed model) + t: identity in MVBL; in training
-  // R_c'^T of the sample's input camera c' (PoseNet's root rotation is relative to c', Eq. 3).
+  // R_c'^T of the sample's input camera c' (PoseNet's root rotation is relative to c', Eq. 3),
+  // as ModelFrameOfCamera builds it.
   RigidTransformd world_from_model;
   // Which frame and input camera these are, for error messages (-1: not known / none).
   int frame = -1;
   int input_camera = -1;
 };
 
-// world_from_model for a root rotation relative to `camera` (R_c'^T, no translation).
+// world_from_model for a root rotation relative to `camera`: R_c^T followed by a half turn about
+// the camera's x axis, so the model frame is the camera's with y up (against the image's y) and z
+// towards the camera: the rest pose then stands upright facing the camera, a sensible start for
+// a network whose root-rotation output starts at the rest pose. No translation.
 inline RigidTransformd ModelFrameOfCamera(const Camera& camera) {
   RigidTransformd world_from_model;
-  world_from_model.rotation = camera.cam_from_world.rotation.transpose();
+  world_from_model.rotation =
+      camera.cam_from_world.rotation.transpose() * Eigen::Vector3d(1, -1, -1).asDiagonal();
   return world_from_model;
 }
 

@@ -1,0 +1,66 @@
+// deepcap train --net=posenet --dataset=SEQ --out=RUN [--backbone=resnet18|resnet34|resnet50]
+//   [--input=128] [--iterations=N] [--batch=B] [--lr=X] [--cameras=LIST] [--frames=a:b[:step]]
+//   [--init=FILE] [--seed=S] [--threads=N] [--checkpoint_every=N] [--device=cpu]
+// Trains PoseNet with weak multi-view supervision (lib/learn/posenet_training.h): progress with
+// ETA and the loss per term; RUN/run.json, log.csv, loss.png, checkpoints; started again with the
+// same flags, a killed run resumes exactly.
+#include <iostream>
+
+#include "apps/commands.h"
+#include "learn/posenet_training.h"
+
+DEFINE_string(net, "posenet", "the network to train: posenet");
+DEFINE_string(backbone, "resnet18", "resnet18, resnet34 or resnet50");
+DEFINE_int32(width, 64, "the backbone's first channel count (64: the standard networks)");
+DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the paper's)");
+DEFINE_int32(iterations, deepcap::PoseNetTrainingOptions().iterations, "training iterations");
+DEFINE_int32(batch, 32, "samples per iteration");
+DEFINE_double(lr, 1e-4, "Adam's learning rate");
+DEFINE_string(landmark_schedule, "0,300,600",
+              "iterations from which the torso, limb and extremity landmarks count (lambda_m)");
+DEFINE_bool(augment, true, "random brightness, contrast, saturation and hue");
+DEFINE_int32(checkpoint_every, 200, "iterations between checkpoints");
+DEFINE_string(device, "cpu", "torch device (cpu, or cuda with a CUDA build of LibTorch)");
+DEFINE_int32(stop_after, -1, "testing: stop after this many iterations, leaving the checkpoint");
+DECLARE_string(dataset);
+DECLARE_string(out);
+DECLARE_string(cameras);
+DECLARE_string(frames);
+DECLARE_int64(seed);
+DECLARE_int32(threads);
+
+namespace deepcap {
+
+int RunTrain() {
+  if (FLAGS_net != "posenet")
+    throw Error("--net: expected posenet (defnet comes with the deformation network), found '" +
+                FLAGS_net + "'");
+  PoseNetTrainingOptions options;
+  options.dataset = FLAGS_dataset;
+  options.out = FLAGS_out;
+  options.cameras = FLAGS_cameras;
+  options.frames = FLAGS_frames;
+  options.backbone = FLAGS_backbone;
+  options.width = FLAGS_width;
+  options.input = FLAGS_input;
+  options.iterations = FLAGS_iterations;
+  options.batch = FLAGS_batch;
+  options.lr = FLAGS_lr;
+  options.landmark_schedule = FLAGS_landmark_schedule;
+  options.augment = FLAGS_augment;
+  options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
+  options.threads = FLAGS_threads;
+  options.checkpoint_every = FLAGS_checkpoint_every;
+  options.device = FLAGS_device;
+  options.stop_after = FLAGS_stop_after;
+  if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
+  if (!TrainPoseNet(options, std::cerr)) {
+    std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);
+    return 0;
+  }
+  std::printf("train: %d iterations, model in %s/posenet.pt\n", options.iterations,
+              options.out.c_str());
+  return 0;
+}
+
+}  // namespace deepcap

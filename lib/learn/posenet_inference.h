@@ -1,0 +1,32 @@
+// Monocular inference with a trained PoseNet run (the paper's test time): per frame, the crop
+// around the input camera's detections (background removed when the sequence has masks),
+// PoseNet, then the translation from the global alignment layer with that one camera's rays.
+// Writes into PRED, in the layout `deepcap eval` reads:
+//   landmarks3d.json  world landmarks (mm)
+//   meshes.meshes     the template skinned (dual quaternions) at the predicted pose, world mm
+//   motion.motion     the predicted DOFs; the root rotation is relative to the input camera
+//                     (world = W model + t with W = ModelFrameOfCamera; W and each frame's t
+//                     are in report.json)
+//   report.json       per frame: milliseconds for crop, network and alignment + skinning
+// Frames without usable detections in the input camera are skipped and listed in the report.
+// This header keeps torch out of its includes.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+namespace deepcap {
+
+struct PoseNetInferenceOptions {
+  std::string run;           // a `deepcap train --net=posenet` run folder
+  std::string dataset;       // the sequence to capture
+  std::string input_camera;  // its name; empty: the first camera
+  std::string frames;        // a selection over the sequence's frames; empty: all
+  std::string out;           // PRED
+  int threads = 0;           // 0: all cores
+  std::string device = "cpu";
+};
+
+void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress);
+
+}  // namespace deepcap

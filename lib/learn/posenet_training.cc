@@ -1,0 +1,230 @@
+#include "learn/posenet_training.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/frame_selection.h"
+#include "core/string_list.h"
+#include "io/character_io.h"
+#include "io/json_util.h"
+#include "io/sequence.h"
+#include "learn/crop.h"
+#include "learn/crop_cache.h"
+#include "learn/energy_bridge.h"
+#include "learn/landmark_schedule.h"
+#include "learn/loss_plot.h"
+#include "learn/posenet.h"
+#include "learn/posenet_input.h"
+#include "solve/frame_observations_io.h"
+
+namespace deepcap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+nlohmann::json OptionsToJson(const PoseNetTrainingOptions& o) {
+  return {{"dataset", o.dataset},
+          {"cameras", o.cameras},
+          {"frames", o.frames},
+          {"backbone", o.backbone},
+          {"width", o.width},
+          {"input", o.input},
+          {"iterations", o.iterations},
+          {"batch", o.batch},
+          {"lr", o.lr},
+          {"landmark_schedule", o.landmark_schedule},
+          {"crop_margin", o.crop_margin},
+          {"augment", o.augment},
+          {"seed", o.seed},
+          {"checkpoint_every", o.checkpoint_every}};
+}
+
+std::string RngState(const std::mt19937_64& rng) {
+  std::ostringstream out;
+  out << rng;
+  return out.str();
+}
+
+}  // namespace
+
+bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress) {
+  if (options.dataset.empty()) throw Error("--dataset: expected a sequence folder");
+  if (options.out.empty()) throw Error("--out: expected a run folder");
+  if (options.iterations < 1 || options.batch < 1 || options.input < 16 || !(options.lr > 0))
+    throw Error("train: expected iterations, batch >= 1, input >= 16 and lr > 0");
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads);
+  const torch::Device device(options.device);
+
+  const Sequence sequence = Sequence::Open(options.dataset, SplitList(options.cameras));
+  CharacterOptions character_options;
+  character_options.landmarks_path = sequence.LandmarksPath();
+  const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
+  const LandmarkSchedule schedule(character.landmarks,
+                                  LandmarkSchedule::ParseStarts(options.landmark_schedule));
+  std::vector<int> frames;
+  const std::vector<int>& all = sequence.info().frames;
+  for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
+    frames.push_back(all[i]);
+
+  // The run's record; a run folder made with other options is refused.
+  std::filesystem::create_directories(options.out);
+  nlohmann::json run = {{"format", "deepcap run v1"},
+                        {"net", "posenet"},
+                        {"character", sequence.CharacterPath()},
+                        {"landmarks", sequence.LandmarksPath()},
+                        {"regressed_dofs", RegressedDofs(character.skeleton)},
+                        {"options", OptionsToJson(options)}};
+  const std::string run_path = options.out + "/run.json";
+  if (std::filesystem::exists(run_path)) {
+    const nlohmann::json before = ReadJsonFile(run_path);
+    if (before.value("options", nlohmann::json()) != run["options"])
+      throw Error(run_path + ": the run was made with other options; choose another --out");
+  } else {
+    WriteJsonFile(run_path, run);
+  }
+
+  std::vector<FrameObservations> observations;
+  for (int frame : frames)
+    observations.push_back(ReadFrameObservations(sequence, frame, character.landmarks));
+  const CropCache cache = BuildCropCache(sequence, frames, observations, options.input,
+                                         options.crop_margin, options.out, progress);
+  if (cache.valid.empty()) throw Error(options.dataset + ": no training crop has detections");
+
+  // The model, the optimiser and the energies.
+  const std::vector<int> regressed = RegressedDofs(character.skeleton);
+  // The head starts at the rest pose: weak supervision has no 3D poses to average.
+  std::vector<double> mean_pose(regressed.size(), 0.0);
+  for (size_t j = 0; j < regressed.size(); ++j) mean_pose[j] = character.rest_dofs[regressed[j]];
+  torch::manual_seed(options.seed);
+  PoseNet net(ParseResNetDepth(options.backbone), options.width, mean_pose);
+  net->to(device);
+  torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.lr));
+  LossLayout layout;
+  layout.keypoint_translation = KeypointTranslation::kGlobalAlignment;
+  EnergyPool pool(
+      [&] {
+        return std::make_unique<FrameEnergy>(character, nullptr, sequence.rig(), observations[0],
+                                             LossWeights(), kPoseTerms, layout);
+      },
+      threads);
+  BridgeLayout bridge;
+  bridge.groups = kDofsGroup;
+  bridge.indices = regressed;
+  std::mt19937_64 rng(options.seed);
+
+  // Resume from the last checkpoint.
+  int start = 0;
+  const std::string checkpoint = options.out + "/checkpoint.pt";
+  if (std::filesystem::exists(checkpoint)) {
+    torch::serialize::InputArchive archive;
+    archive.load_from(checkpoint);
+    torch::serialize::InputArchive model, state;
+    archive.read("model", model);
+    archive.read("optimiser", state);
+    net->load(model);
+    optimiser.load(state);
+    c10::IValue iteration, random;
+    archive.read("iteration", iteration);
+    archive.read("rng", random);
+    start = static_cast<int>(iteration.toInt());
+    std::istringstream(random.toStringRef()) >> rng;
+    progress << "train: resuming " << options.out << " at iteration " << start << "\n";
+  }
+  const std::string log_path = options.out + "/log.csv";
+  std::vector<std::string> log_rows;
+  {
+    std::ifstream in(log_path);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) log_rows.push_back(line);
+    if (!log_rows.empty()) log_rows.erase(log_rows.begin());  // the header
+    log_rows.resize(std::min<size_t>(log_rows.size(), start));
+  }
+  auto save = [&](int iteration) {
+    torch::serialize::OutputArchive archive, model, state;
+    net->save(model);
+    optimiser.save(state);
+    archive.write("model", model);
+    archive.write("optimiser", state);
+    archive.write("iteration", c10::IValue(static_cast<int64_t>(iteration)));
+    archive.write("rng", c10::IValue(RngState(rng)));
+    const std::string temporary = TemporaryPathFor(checkpoint);
+    archive.save_to(temporary);
+    RenameFile(temporary, checkpoint);
+    WriteFileAtomically(log_path, [&](std::ostream& out) {
+      out << "iteration,loss_total,keypoint,limit,lr,seconds\n";
+      for (const std::string& row : log_rows) out << row << "\n";
+    });
+    WriteLossPlot(log_path, options.out + "/loss.png");
+  };
+
+  net->train();
+  std::uniform_int_distribution<size_t> pick(0, cache.valid.size() - 1);
+  const auto began = Clock::now();
+  int done = 0;
+  std::vector<EnergySample> samples(options.batch);
+  std::vector<FrameObservations> batch_observations(options.batch);
+  for (int iteration = start; iteration < options.iterations; ++iteration) {
+    if (options.stop_after >= 0 && done == options.stop_after) return false;
+    const auto step_start = Clock::now();
+    const std::vector<double> lambda = schedule.Weights(iteration);
+    for (int t = 0; t < pool.NumThreads(); ++t) pool.energy(t).SetLandmarkWeights(lambda);
+    std::vector<torch::Tensor> images;
+    for (int s = 0; s < options.batch; ++s) {
+      const int item = cache.valid[pick(rng)];
+      cv::Mat crop = cache.Crop(item).clone();
+      if (options.augment) {
+        std::mt19937 jitter_rng(static_cast<uint32_t>(rng()));
+        JitterColours(ColourJitter(), &jitter_rng, &crop);
+      }
+      images.push_back(CropToInput(crop));
+      const int camera = cache.items[item].camera;
+      batch_observations[s] = observations[cache.items[item].frame_index];
+      batch_observations[s].world_from_model = ModelFrameOfCamera(sequence.rig().cameras[camera]);
+      batch_observations[s].input_camera = camera;
+      samples[s] = EnergySample();
+      samples[s].observations = &batch_observations[s];
+    }
+    optimiser.zero_grad();
+    const torch::Tensor outputs = net->forward(torch::stack(images).to(device));
+    BridgeResult result;
+    const torch::Tensor loss = EnergyLoss(outputs, samples, bridge, &pool, &result);
+    loss.backward();
+    optimiser.step();
+    const double seconds = std::chrono::duration<double>(Clock::now() - step_start).count();
+    const Eigen::VectorXd per_term = result.evaluation.term_costs.colwise().mean();
+    char row[256];
+    std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%g,%.4f", iteration, loss.item<double>(),
+                  per_term[0], per_term[1], options.lr, seconds);
+    log_rows.push_back(row);
+    ++done;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - began).count();
+    const int left = options.iterations - iteration - 1;
+    if (done == 1 || left == 0 || done % 10 == 0) {
+      progress << "train: " << iteration + 1 << "/" << options.iterations << " loss "
+               << loss.item<double>() << " (keypoint " << per_term[0] << ", limit " << per_term[1]
+               << "), " << options.batch * done / elapsed << " images/s, ETA "
+               << static_cast<int>(elapsed / done * left) << " s\n";
+    }
+    if ((iteration + 1) % options.checkpoint_every == 0 || left == 0) save(iteration + 1);
+  }
+  net->to(torch::kCPU);
+  const std::string final_path = options.out + "/posenet.pt";
+  const std::string temporary = TemporaryPathFor(final_path);
+  torch::save(net, temporary);
+  RenameFile(temporary, final_path);
+  return true;
+}
+
+}  // namespace deepcap

@@ -1,0 +1,51 @@
+// Trains PoseNet with weak multi-view supervision (Sec. 3.2): each sample is a uniformly drawn
+// training frame f' and camera c' (seeded); the network sees c''s crop (the crop cache) and its
+// loss is L_kp over every training camera's detections of f' in global-alignment mode with
+// world_from_model = R_c'^T, plus L_limit, evaluated by the Ceres functors through the energy
+// bridge, with the hierarchical landmark weights lambda_m.
+// The run folder RUN holds:
+//   run.json         everything needed to reproduce the run (dataset, character, options, seed)
+//   crops.bin/.json  the crop cache (built once with progress; a killed build resumes)
+//   log.csv          iteration,loss_total,keypoint,limit,lr,seconds (one row per iteration)
+//   loss.png         the loss curve
+//   checkpoint.pt    model, optimiser and random state, written atomically every N iterations
+//   posenet.pt       the final model
+// Started again with the same options, a killed run resumes from its last checkpoint and
+// continues exactly as an uninterrupted run (same samples, same losses).
+// This header keeps torch out of its includes.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace deepcap {
+
+struct PoseNetTrainingOptions {
+  std::string dataset;  // a sequence folder (io/sequence.h)
+  std::string out;      // the run folder
+  std::string cameras;  // training cameras, comma-separated names; empty: all
+  std::string frames;   // a selection over the sequence's frames (a:b[:step]); empty: all
+  std::string backbone = "resnet18";
+  int width = 64;  // the backbone's first channel count (64: the standard networks)
+  int input = 128;
+  int iterations = 3000;
+  int batch = 32;
+  double lr = 1e-4;  // Adam
+  // The iterations from which the torso, limb and extremity landmarks count.
+  std::string landmark_schedule = "0,300,600";
+  double crop_margin = 0.2;
+  bool augment = true;
+  uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  int checkpoint_every = 200;
+  std::string device = "cpu";
+  int stop_after = -1;  // testing: stop after this many iterations of this call
+};
+
+// Trains (or resumes) the run; progress with ETA and the loss per term go to `progress`.
+// Returns false when stopped by stop_after.
+bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress);
+
+}  // namespace deepcap
