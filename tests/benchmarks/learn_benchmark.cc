@@ -2,14 +2,18 @@
 // bridge (the Ceres energies of the batch through the EnergyPool, both threads): DDC actor,
 // 14 cameras, L_kp with the global alignment + L_limit, batch 32, random images.
 // Arguments: the input size (128, the CPU default; 256, the paper's) and the backbone depth.
+// And monocular inference per frame (crop, network, alignment, skinning; image decoding not
+// included), ResNet-18 at 128, an untrained network in a run folder made here.
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
 #include <random>
 #include <thread>
 
+#include "io/json_util.h"
 #include "learn/energy_bridge.h"
 #include "learn/posenet.h"
+#include "learn/posenet_predictor.h"
 #include "losses/ddc_frame_scene.h"
 #include "losses/keypoint_scene.h"
 
@@ -94,6 +98,50 @@ BENCHMARK(BM_PoseNetTrainingStep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(5.0);
+
+void BM_MonocularFrame(benchmark::State& state) {
+  const testing::DdcFrameScene* scene = testing::DdcFrameScene::Get();
+  if (!scene) {
+    state.SkipWithError("shared DDC data not found");
+    return;
+  }
+  torch::set_num_threads(std::max(1u, std::thread::hardware_concurrency()));
+  const Character& character = *scene->character;
+  const std::string run = testing::TempDir("learn_benchmark_run");
+  const std::vector<int> regressed = RegressedDofs(character.skeleton);
+  WriteJsonFile(
+      run + "/run.json",
+      {{"net", "posenet"},
+       {"regressed_dofs", regressed},
+       {"options",
+        {{"backbone", "resnet18"}, {"width", 64}, {"input", 128}, {"crop_margin", 0.2}}}});
+  torch::save(PoseNet(ResNetDepth::k18, 64, std::vector<double>(regressed.size(), 0.0)),
+              run + "/posenet.pt");
+  PoseNetPredictor predictor(character, run);
+  const Camera& camera = scene->rig->cameras[0];
+  std::vector<Eigen::Vector3d> detections;
+  for (const Eigen::Vector3d& l : testing::PosedLandmarks(character, scene->pose)) {
+    const Eigen::Vector2d p = camera.Project(l);
+    detections.emplace_back(p.x(), p.y(), 0.9);
+  }
+  cv::Mat image(camera.height, camera.width, CV_8UC3), mask(camera.height, camera.width, CV_8U);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
+  mask.setTo(255);
+  MonocularPose pose;
+  double crop = 0, network = 0, alignment = 0;
+  for (auto _ : state) {
+    predictor.Predict(camera, image, mask, detections, &pose);
+    crop += pose.crop_ms;
+    network += pose.network_ms;
+    alignment += pose.alignment_skinning_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["frames_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["crop_ms"] = crop / n;
+  state.counters["network_ms"] = network / n;
+  state.counters["alignment_skinning_ms"] = alignment / n;
+}
+BENCHMARK(BM_MonocularFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace deepcap
