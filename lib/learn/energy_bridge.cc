@@ -64,19 +64,27 @@ class EnergyFunction final : public torch::autograd::Function<EnergyFunction> {
     BridgeResult local;
     BridgeResult& result = call.result ? *call.result : local;
     call.pool->Evaluate(with_outputs, layout.groups, &result.evaluation);
+    int evaluated = 0;
     for (int s = 0; s < batch; ++s) {
-      if (!result.evaluation.errors[s].empty())
+      if (result.evaluation.errors[s].empty()) {
+        ++evaluated;
+      } else if (!layout.skip_failed_samples) {
         throw Error("energy bridge: sample " + std::to_string(s) + ": " +
                     result.evaluation.errors[s]);
+      }
     }
-    // d loss / d outputs[s][j] = gradient_s[indices[j]] / B.
+    if (evaluated == 0)
+      throw Error("energy bridge: no sample of the batch can be evaluated: " +
+                  result.evaluation.errors[0]);
+    // d loss / d outputs[s][j] = gradient_s[indices[j]] / (samples evaluated); a failed
+    // sample's costs and gradients are zero.
     torch::Tensor gradient = torch::empty({batch, columns}, torch::kDouble);
     double* d = gradient.data_ptr<double>();
     for (int s = 0; s < batch; ++s)
       for (int j = 0; j < columns; ++j)
-        d[s * columns + j] = result.evaluation.gradients(s, layout.indices[j]) / batch;
+        d[s * columns + j] = result.evaluation.gradients(s, layout.indices[j]) / evaluated;
     context->saved_data["gradient"] = gradient.to(outputs.options());
-    const double loss = result.evaluation.costs.sum() / batch;
+    const double loss = result.evaluation.costs.sum() / evaluated;
     return torch::full({}, loss, outputs.options());
   }
 

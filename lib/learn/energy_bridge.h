@@ -19,6 +19,10 @@ namespace deepcap {
 struct BridgeLayout {
   unsigned groups = kDofsGroup;
   std::vector<int> indices;
+  // Training: a sample whose energy cannot be evaluated (e.g. a landmark behind a camera at an
+  // early, wild network output) is left out of the loss and the gradient (its error stays in the
+  // evaluation) instead of ending the step; the loss is then the mean over the other samples.
+  bool skip_failed_samples = false;
 };
 
 struct BridgeResult {
@@ -28,7 +32,8 @@ struct BridgeResult {
 // loss = 1/B sum_s cost_s(outputs[s]) as a 0-dim tensor of outputs' type, differentiable w.r.t.
 // `outputs` [B, indices.size()]. `samples` give each sample's observations and the values of the
 // parameters the outputs do not set. Throws Error naming the sample when an energy cannot be
-// evaluated. `result` (may be null) receives the evaluation.
+// evaluated (unless skip_failed_samples; then only when none can). `result` (may be null)
+// receives the evaluation.
 at::Tensor EnergyLoss(const at::Tensor& outputs, const std::vector<EnergySample>& samples,
                       const BridgeLayout& layout, EnergyPool* pool, BridgeResult* result = nullptr);
 

@@ -122,6 +122,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   BridgeLayout bridge;
   bridge.groups = kDofsGroup;
   bridge.indices = regressed;
+  bridge.skip_failed_samples = true;
   std::mt19937_64 rng(options.seed);
 
   // Resume from the last checkpoint.
@@ -203,7 +204,13 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     loss.backward();
     optimiser.step();
     const double seconds = std::chrono::duration<double>(Clock::now() - step_start).count();
-    const Eigen::VectorXd per_term = result.evaluation.term_costs.colwise().mean();
+    int failed = 0;
+    for (const std::string& error : result.evaluation.errors) failed += !error.empty();
+    const Eigen::VectorXd per_term =
+        result.evaluation.term_costs.colwise().sum() / (options.batch - failed);
+    if (failed > 0)
+      progress << "train: iteration " << iteration << ": " << failed << " samples left out, e.g. "
+               << result.evaluation.errors[0] << "\n";
     char row[256];
     std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%g,%.4f", iteration, loss.item<double>(),
                   per_term[0], per_term[1], options.lr, seconds);

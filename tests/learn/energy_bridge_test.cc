@@ -125,6 +125,40 @@ TEST_F(EnergyBridgeTest, LossIsTheMeanOfEachSamplesFrameEnergy) {
   EXPECT_THROW(EnergyLoss(outputs.slice(1, 0, 3), samples_, bridge_, pool_.get()), Error);
 }
 
+TEST_F(EnergyBridgeTest, AFailedSampleEndsTheStepOrIsLeftOut) {
+  // Sample 1 cannot be evaluated: its model frame is not a rotation.
+  const torch::Tensor outputs = Outputs(0.02, 7);
+  std::vector<FrameObservations> broken = observations_;
+  broken[1].world_from_model.rotation(0, 0) = std::nan("");
+  broken[1].frame = 17;
+  std::vector<EnergySample> samples = samples_;
+  samples[1].observations = &broken[1];
+  BridgeResult result;
+  {
+    torch::NoGradGuard no_grad;
+    EnergyLoss(outputs, samples_, bridge_, pool_.get(), &result);
+  }
+  const double kept = (result.evaluation.costs[0] + result.evaluation.costs[2]) / 2;
+  try {
+    EnergyLoss(outputs, samples, bridge_, pool_.get());
+    ADD_FAILURE() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sample 1: frame 17"), std::string::npos) << e.what();
+  }
+  BridgeLayout skipping = bridge_;
+  skipping.skip_failed_samples = true;
+  torch::Tensor x = outputs.clone().requires_grad_(true);
+  const torch::Tensor loss = EnergyLoss(x, samples, skipping, pool_.get(), &result);
+  EXPECT_FALSE(result.evaluation.errors[1].empty());
+  EXPECT_NEAR(loss.item<double>(), kept, 1e-9 * kept);
+  loss.backward();
+  EXPECT_EQ(x.grad()[1].abs().sum().item<double>(), 0.0);
+  EXPECT_GT(x.grad()[0].abs().sum().item<double>(), 0.0);
+  // None evaluates: an error all the same.
+  for (EnergySample& sample : samples) sample.observations = &broken[1];
+  EXPECT_THROW(EnergyLoss(outputs, samples, skipping, pool_.get()), Error);
+}
+
 TEST_F(EnergyBridgeTest, OneOptimiserStepOfPoseNetLowersTheLoss) {
   torch::manual_seed(6);
   std::vector<double> mean;
