@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "io/json_util.h"
 
 namespace deepcap {
@@ -79,8 +80,7 @@ CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frame
     const size_t made = i + 1 - done;
     if (made % 200 == 0 || i + 1 == n) {
       out.flush();
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed = SecondsSince(start);
       progress << "crops: " << i + 1 << "/" << n << ", ETA "
                << static_cast<int>(elapsed / made * (n - i - 1)) << " s\n";
     }

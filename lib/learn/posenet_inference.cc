@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame_selection.h"
+#include "core/stopwatch.h"
 #include "io/character_io.h"
 #include "io/json_util.h"
 #include "io/points_json.h"
@@ -21,15 +22,6 @@
 #include "losses/observations.h"
 
 namespace deepcap {
-namespace {
-
-double Milliseconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-}  // namespace
-
 void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress) {
   if (options.run.empty() || options.dataset.empty() || options.out.empty())
     throw Error("infer: expected --run, --dataset and --out");
@@ -70,7 +62,7 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
     const bool masked = std::filesystem::exists(sequence.MaskPath(camera, frame));
     const cv::Mat image = sequence.ReadImage(camera, frame);
     const cv::Mat mask = masked ? sequence.ReadMask(camera, frame) : cv::Mat();
-    const double read_ms = Milliseconds(start);
+    const double read_ms = MillisecondsSince(start);
     if (!predictor.Predict(cam, image, mask, detections, &pose)) {
       skipped.push_back(frame);
       continue;

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "io/json_util.h"
 #include "layers/global_alignment.h"
 #include "layers/posed_surface.h"
@@ -15,15 +16,6 @@
 #include "model/kinematics.h"
 
 namespace deepcap {
-namespace {
-
-double Milliseconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-}  // namespace
-
 struct PoseNetPredictor::Network {
   PoseNet net{nullptr};
   torch::Device device{torch::kCPU};
@@ -57,14 +49,14 @@ bool PoseNetPredictor::Predict(const Camera& camera, const cv::Mat& image, const
   CropBox box;
   if (!CropAroundDetections(detections, margin_, kMinKeypointConfidence, &box)) return false;
   const cv::Mat crop = CropImage(image, mask, box, input_);
-  pose->crop_ms = Milliseconds(start);
+  pose->crop_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   torch::NoGradGuard no_grad;
   const torch::Tensor out =
       network_->net->forward(CropToInput(crop).unsqueeze(0).to(network_->device))
           .to(torch::kCPU, torch::kDouble)
           .contiguous();
-  pose->network_ms = Milliseconds(start);
+  pose->network_ms = MillisecondsSince(start);
   start = std::chrono::steady_clock::now();
   pose->dofs = character_.rest_dofs;
   const double* values = out.data_ptr<double>();
@@ -85,7 +77,7 @@ bool PoseNetPredictor::Predict(const Camera& camera, const cv::Mat& image, const
       PosedSurface(character_, nullptr, pose->dofs, Eigen::Vector3d::Zero(), {}, {});
   for (Eigen::Vector3d& v : pose->vertices_in_world)
     v = pose->world_from_model * v + pose->translation;
-  pose->alignment_skinning_ms = Milliseconds(start);
+  pose->alignment_skinning_ms = MillisecondsSince(start);
   return true;
 }
 

@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame_selection.h"
+#include "core/stopwatch.h"
 #include "core/string_list.h"
 #include "io/character_io.h"
 #include "io/json_util.h"
@@ -203,7 +204,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     const torch::Tensor loss = EnergyLoss(outputs, samples, bridge, &pool, &result);
     loss.backward();
     optimiser.step();
-    const double seconds = std::chrono::duration<double>(Clock::now() - step_start).count();
+    const double seconds = SecondsSince(step_start);
     int failed = 0;
     for (const std::string& error : result.evaluation.errors) failed += !error.empty();
     const Eigen::VectorXd per_term =
@@ -216,7 +217,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
                   per_term[0], per_term[1], options.lr, seconds);
     log_rows.push_back(row);
     ++done;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - began).count();
+    const double elapsed = SecondsSince(began);
     const int left = options.iterations - iteration - 1;
     if (done == 1 || left == 0 || done % 10 == 0) {
       progress << "train: " << iteration + 1 << "/" << options.iterations << " loss "

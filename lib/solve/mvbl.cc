@@ -8,16 +8,13 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "layers/global_alignment.h"
 #include "layers/posed_surface.h"
 #include "model/kinematics.h"
 
 namespace deepcap {
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Sparse normal Cholesky (SuiteSparse), single-threaded: the MVBL's solver for the stages with
 // the graph's nodes.
@@ -218,7 +215,7 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
   result->translation = best.translation;
   result->pose_iterations = best.pose_iterations;
   for (const auto& [term, cost] : best.cost_after) result->cost_after[term] = cost;
-  result->pose_seconds = Seconds(start);
+  result->pose_seconds = SecondsSince(start);
 }
 
 void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFrameResult* result) {
@@ -240,7 +237,7 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
   result->node_euler = energy.parameters().NodeEulerVector();
   result->node_translation = energy.parameters().NodeTranslationVector();
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
-  result->deformation_seconds = Seconds(start);
+  result->deformation_seconds = SecondsSince(start);
 }
 
 void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFrameResult* result) {
@@ -287,7 +284,7 @@ void MvblSolver::SolveRefinement(const FrameObservations& observations, MvblFram
   StoreParameters(energy.parameters(), result);
   result->refinement_cost_after = energy.Evaluate(kAllGroups, nullptr);
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;
-  result->refinement_seconds = Seconds(start);
+  result->refinement_seconds = SecondsSince(start);
 }
 
 }  // namespace deepcap

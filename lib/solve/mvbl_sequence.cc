@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "core/stopwatch.h"
 #include "solve/mvbl_output.h"
 
 namespace deepcap {
@@ -49,8 +50,7 @@ bool FitMvblSequence(const Sequence& sequence, const Character& character,
     const nlohmann::json report = MvblFrameReport(result);
     progress.Write({frame, result, report});
     record(frame, result, report);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = SecondsSince(start);
     const size_t fitted = k + 1 - resumed;
     std::snprintf(line, sizeof(line), "mvbl: %zu/%zu frames, %.2f s/frame, ETA %.0f s\n", k + 1,
                   frames.size(), seconds / fitted, seconds / fitted * (frames.size() - k - 1));

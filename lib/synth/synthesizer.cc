@@ -13,10 +13,10 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame_selection.h"
+#include "core/stopwatch.h"
 #include "io/bvh.h"
 #include "io/character_io.h"
 #include "io/deformation_io.h"
-#include "render/mask_iou.h"
 #include "io/mesh_io.h"
 #include "io/openpose.h"
 #include "io/points_json.h"
@@ -29,6 +29,7 @@
 #include "model/kinematics.h"
 #include "model/landmarks.h"
 #include "model/studio_rig.h"
+#include "render/mask_iou.h"
 #include "render/rasterizer.h"
 #include "synth/secondary_motion.h"
 
@@ -330,9 +331,7 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   std::mutex mutex;
   std::exception_ptr failure;
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  auto elapsed = [&] { return SecondsSince(start); };
   double last_report = -1;
   auto worker = [&] {
     Rasterizer rasterizer;
