@@ -37,6 +37,10 @@ DEFINE_string(deformation, "", "per-frame node rotations A and translations T (J
 DEFINE_string(mesh_out, "", "folder for one posed mesh per frame (<frame:06d>.obj or .ply)");
 DEFINE_string(mesh_format, "obj", "format of --mesh_out meshes: obj (keeps UVs) or ply");
 DEFINE_string(meshes_out, "", "write all posed meshes as a Skeletool .meshes file");
+DEFINE_string(mean_pose_of, "",
+              "a .motion of the same character: every DOF but the root chain's (the global "
+              "translation and rotation) is replaced by its mean over that motion's frames "
+              "(the mean-pose floor of a monocular evaluation)");
 DEFINE_string(skinning, "dqs", "skinning without a graph: dqs or lbs");
 
 namespace deepcap {
@@ -74,6 +78,12 @@ int RunPose() {
     motion = std::move(bvh.motion);
   } else {
     throw Error("--character: expected a path (only a .bvh motion poses without a character)");
+  }
+  if (!FLAGS_mean_pose_of.empty()) {
+    if (!character) throw Error("--mean_pose_of: expected --character too");
+    const Motion source = ReadSkeletoolMotion(FLAGS_mean_pose_of, skeleton.NumDofs());
+    if (source.frames.empty()) throw Error(FLAGS_mean_pose_of + ": expected at least one frame");
+    motion = WithMeanPose(motion, MeanDofs(source), RootChainDofs(skeleton));
   }
   const std::vector<int> frames = ParseFrameSelection(FLAGS_frames, motion.NumFrames());
   const bool want_meshes = !FLAGS_mesh_out.empty() || !FLAGS_meshes_out.empty();

@@ -21,6 +21,11 @@ DEFINE_string(landmark_schedule, "0,300,600",
 DEFINE_bool(augment, true, "random brightness, contrast, saturation and hue");
 DEFINE_int32(checkpoint_every, 200, "iterations between checkpoints");
 DEFINE_string(device, "cpu", "torch device (cpu, or cuda with a CUDA build of LibTorch)");
+DEFINE_string(init, "",
+              "pretrained backbone weights: a TorchScript file or a state dict saved with "
+              "torch.save (e.g. torchvision's ImageNet ResNet); empty: from scratch");
+DEFINE_int32(mean_pose_frames, deepcap::PoseNetTrainingOptions().mean_pose_frames,
+             "training frames whose MVBL pose-stage mean starts the head (0: the rest pose)");
 DEFINE_int32(stop_after, -1, "testing: stop after this many iterations, leaving the checkpoint");
 DECLARE_string(dataset);
 DECLARE_string(out);
@@ -53,6 +58,8 @@ int RunTrain() {
   options.checkpoint_every = FLAGS_checkpoint_every;
   options.device = FLAGS_device;
   options.stop_after = FLAGS_stop_after;
+  options.init = FLAGS_init;
+  options.mean_pose_frames = FLAGS_mean_pose_frames;
   if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
   if (!TrainPoseNet(options, std::cerr)) {
     std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);

@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame_selection.h"
+#include "core/heap_reuse.h"
 #include "core/stopwatch.h"
 #include "io/character_io.h"
 #include "io/json_util.h"
@@ -34,6 +35,7 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
       throw Error("--input_camera: no camera '" + options.input_camera + "' in " + options.dataset);
     camera = static_cast<int>(it - names.begin());
   }
+  KeepFreedHeapForReuse();
   torch::set_num_threads(options.threads > 0
                              ? options.threads
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
@@ -41,6 +43,9 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
   character_options.landmarks_path = sequence.LandmarksPath();
   const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
   PoseNetPredictor predictor(character, options.run, options.device);
+  if (predictor.checkpoint_iteration() >= 0)
+    progress << "infer: " << options.run << " has no posenet.pt yet; using its checkpoint at "
+             << "iteration " << predictor.checkpoint_iteration() << "\n";
   const Camera& cam = sequence.rig().cameras[camera];
   const RigidTransformd world_from_model = ModelFrameOfCamera(cam);
 
@@ -92,6 +97,7 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
       options.out + "/report.json",
       {{"format", "deepcap infer v1"},
        {"run", options.run},
+       {"checkpoint_iteration", predictor.checkpoint_iteration()},
        {"dataset", options.dataset},
        {"input_camera", cam.name},
        {"world_from_model_rotation",

@@ -28,11 +28,15 @@ struct MonocularPose {
 
 class PoseNetPredictor {
  public:
-  // Loads RUN/run.json and RUN/posenet.pt (Error naming the file when they do not fit
-  // `character`, which must outlive the predictor).
+  // Loads RUN/run.json and RUN/posenet.pt, or, while the run is still training, the model of
+  // RUN/checkpoint.pt (Error naming the file when they do not fit `character`, which must
+  // outlive the predictor).
   PoseNetPredictor(const Character& character, const std::string& run_dir,
                    const std::string& device = "cpu");
   ~PoseNetPredictor();
+
+  // The checkpoint's iteration when the model came from one; -1 for the final model.
+  int checkpoint_iteration() const { return checkpoint_iteration_; }
 
   // False when no detection of `detections` (per landmark, x px, y px, confidence) is usable.
   bool Predict(const Camera& camera, const cv::Mat& image, const cv::Mat& mask,
@@ -45,6 +49,7 @@ class PoseNetPredictor {
   std::vector<int> regressed_;
   int input_ = 0;
   double margin_ = 0;
+  int checkpoint_iteration_ = -1;
 };
 
 }  // namespace deepcap

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame_selection.h"
+#include "core/heap_reuse.h"
 #include "core/stopwatch.h"
 #include "core/string_list.h"
 #include "io/character_io.h"
@@ -23,8 +25,10 @@
 #include "learn/energy_bridge.h"
 #include "learn/landmark_schedule.h"
 #include "learn/loss_plot.h"
+#include "learn/mean_training_pose.h"
 #include "learn/posenet.h"
 #include "learn/posenet_input.h"
+#include "learn/pretrained_weights.h"
 #include "solve/frame_observations_io.h"
 
 namespace deepcap {
@@ -46,7 +50,9 @@ nlohmann::json OptionsToJson(const PoseNetTrainingOptions& o) {
           {"crop_margin", o.crop_margin},
           {"augment", o.augment},
           {"seed", o.seed},
-          {"checkpoint_every", o.checkpoint_every}};
+          {"checkpoint_every", o.checkpoint_every},
+          {"init", o.init},
+          {"mean_pose_frames", o.mean_pose_frames}};
 }
 
 std::string RngState(const std::mt19937_64& rng) {
@@ -66,6 +72,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
+  KeepFreedHeapForReuse();
   const torch::Device device(options.device);
 
   const Sequence sequence = Sequence::Open(options.dataset, SplitList(options.cameras));
@@ -79,23 +86,24 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
     frames.push_back(all[i]);
 
-  // The run's record; a run folder made with other options is refused.
+  // The run's record; a run folder made with other options is refused. A fresh run finds the
+  // head's starting pose first (a resumed one reads it from the checkpoint's model).
   std::filesystem::create_directories(options.out);
+  const std::string run_path = options.out + "/run.json";
+  const std::string checkpoint = options.out + "/checkpoint.pt";
+  const std::vector<int> regressed = RegressedDofs(character.skeleton);
   nlohmann::json run = {{"format", "deepcap run v1"},
                         {"net", "posenet"},
                         {"character", sequence.CharacterPath()},
                         {"landmarks", sequence.LandmarksPath()},
-                        {"regressed_dofs", RegressedDofs(character.skeleton)},
+                        {"regressed_dofs", regressed},
                         {"options", OptionsToJson(options)}};
-  const std::string run_path = options.out + "/run.json";
+  const bool fresh = !std::filesystem::exists(checkpoint);
   if (std::filesystem::exists(run_path)) {
     const nlohmann::json before = ReadJsonFile(run_path);
     if (before.value("options", nlohmann::json()) != run["options"])
       throw Error(run_path + ": the run was made with other options; choose another --out");
-  } else {
-    WriteJsonFile(run_path, run);
   }
-
   std::vector<FrameObservations> observations;
   for (int frame : frames)
     observations.push_back(ReadFrameObservations(sequence, frame, character.landmarks));
@@ -103,13 +111,27 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
                                          options.crop_margin, options.out, progress);
   if (cache.valid.empty()) throw Error(options.dataset + ": no training crop has detections");
 
-  // The model, the optimiser and the energies.
-  const std::vector<int> regressed = RegressedDofs(character.skeleton);
-  // The head starts at the rest pose: weak supervision has no 3D poses to average.
+  const Eigen::VectorXd initial_pose =
+      fresh ? MeanTrainingPose(character, sequence.rig(), observations, options.mean_pose_frames,
+                               progress)
+            : character.rest_dofs;
   std::vector<double> mean_pose(regressed.size(), 0.0);
-  for (size_t j = 0; j < regressed.size(); ++j) mean_pose[j] = character.rest_dofs[regressed[j]];
+  for (size_t j = 0; j < regressed.size(); ++j) mean_pose[j] = initial_pose[regressed[j]];
   torch::manual_seed(options.seed);
   PoseNet net(ParseResNetDepth(options.backbone), options.width, mean_pose);
+  if (fresh && !options.init.empty()) {
+    const PretrainedWeightsReport loaded = LoadPretrainedWeights(options.init, *net->backbone());
+    progress << "train: " << loaded.loaded << " backbone tensors from " << options.init << " ("
+             << loaded.ignored.size() << " in the file unused)\n";
+    run["pretrained_tensors"] = loaded.loaded;
+  }
+  if (fresh) {
+    run["initial_pose"] =
+        std::vector<double>(initial_pose.data(), initial_pose.data() + initial_pose.size());
+    WriteJsonFile(run_path, run);
+  }
+
+  // The model, the optimiser and the energies.
   net->to(device);
   torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.lr));
   LossLayout layout;
@@ -128,8 +150,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
 
   // Resume from the last checkpoint.
   int start = 0;
-  const std::string checkpoint = options.out + "/checkpoint.pt";
-  if (std::filesystem::exists(checkpoint)) {
+  if (!fresh) {
     torch::serialize::InputArchive archive;
     archive.load_from(checkpoint);
     torch::serialize::InputArchive model, state;
@@ -211,7 +232,9 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
         result.evaluation.term_costs.colwise().sum() / (options.batch - failed);
     if (failed > 0)
       progress << "train: iteration " << iteration << ": " << failed << " samples left out, e.g. "
-               << result.evaluation.errors[0] << "\n";
+               << *std::find_if(result.evaluation.errors.begin(), result.evaluation.errors.end(),
+                                [](const std::string& e) { return !e.empty(); })
+               << "\n";
     char row[256];
     std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%g,%.4f", iteration, loss.item<double>(),
                   per_term[0], per_term[1], options.lr, seconds);

@@ -10,6 +10,8 @@
 //   loss.png         the loss curve
 //   checkpoint.pt    model, optimiser and random state, written atomically every N iterations
 //   posenet.pt       the final model
+// run.json also records the head's starting pose ("initial_pose", all DOFs) and the pretrained
+// weights loaded.
 // Started again with the same options, a killed run resumes from its last checkpoint and
 // continues exactly as an uninterrupted run (same samples, same losses).
 // This header keeps torch out of its includes.
@@ -30,7 +32,7 @@ struct PoseNetTrainingOptions {
   std::string backbone = "resnet18";
   int width = 64;  // the backbone's first channel count (64: the standard networks)
   int input = 128;
-  int iterations = 3000;
+  int iterations = 4000;
   int batch = 32;
   double lr = 1e-4;  // Adam
   // The iterations from which the torso, limb and extremity landmarks count.
@@ -41,6 +43,11 @@ struct PoseNetTrainingOptions {
   int threads = 0;  // 0: all cores
   int checkpoint_every = 200;
   std::string device = "cpu";
+  // Pretrained backbone weights (learn/pretrained_weights.h); empty: trained from scratch.
+  std::string init;
+  // Training frames whose MVBL pose-stage mean starts the head (learn/mean_training_pose.h);
+  // 0: the rest pose.
+  int mean_pose_frames = 100;
   int stop_after = -1;  // testing: stop after this many iterations of this call
 };
 

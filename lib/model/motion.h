@@ -16,4 +16,12 @@ struct Motion {
   int NumDofs() const { return frames.empty() ? 0 : static_cast<int>(frames[0].size()); }
 };
 
+// The per-DOF mean of `motion`'s frames (empty for an empty motion).
+Eigen::VectorXd MeanDofs(const Motion& motion);
+
+// Every frame of `motion` with each DOF but `kept` replaced by `mean`: e.g. a mean pose placed
+// with each frame's own root translation and rotation (kept = RootChainDofs).
+Motion WithMeanPose(const Motion& motion, const Eigen::VectorXd& mean,
+                    const std::vector<int>& kept);
+
 }  // namespace deepcap

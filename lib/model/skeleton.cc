@@ -62,4 +62,22 @@ void Skeleton::Finalize() {
   }
 }
 
+std::vector<int> RootChainDofs(const Skeleton& skeleton) {
+  std::vector<int> children(skeleton.NumJoints(), 0);
+  for (const Joint& joint : skeleton.joints)
+    if (joint.parent >= 0) ++children[joint.parent];
+  std::vector<bool> chain(skeleton.NumJoints(), false);
+  for (int j = 0; j < skeleton.NumJoints(); ++j) {
+    const int parent = skeleton.joints[j].parent;
+    chain[j] = parent < 0 || (chain[parent] && children[parent] == 1);
+  }
+  std::vector<int> dofs;
+  for (int d = 0; d < skeleton.NumDofs(); ++d) {
+    bool on_chain = false;
+    for (const DofJoint& dj : skeleton.dofs[d].joints) on_chain |= chain[dj.joint] && dj.weight;
+    if (on_chain) dofs.push_back(d);
+  }
+  return dofs;
+}
+
 }  // namespace deepcap

@@ -80,4 +80,8 @@ class Skeleton {
   std::vector<std::vector<Driver>> drivers_;
 };
 
+// DOFs that drive the joints from the root up to the first branching joint: the body's global
+// translation and rotation (and, in Skeletool files, the global scale), in DOF order.
+std::vector<int> RootChainDofs(const Skeleton& skeleton);
+
 }  // namespace deepcap

@@ -35,6 +35,15 @@ if [ -f "$ddc/ddc.character" ]; then
   check "pose frames" [ "$(json_value "$tmp/l.json" ".keys().__len__()")" = 3 ]
   check "pose landmarks per frame" [ "$(json_value "$tmp/l.json" "['20'].__len__()")" = 21 ]
   check "pose markers per frame" [ "$(json_value "$tmp/m.json" "['10'].__len__()")" = 97 ]
+  "$bin" pose --character="$ddc/ddc.character" --motion="$ddc/skeletoolToGTPose/poseAngles.motion" \
+    --frames=0:30:10 --mean_pose_of="$ddc/skeletoolToGTPose/poseAngles.motion" \
+    --joints_out="$tmp/jm.json" > /dev/null
+  check "mean pose keeps the root" python3 -c "import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:])
+sys.exit(not all(abs(x-y)<1e-6 for f in a for x,y in zip(a[f]['GlobalScale'],b[f]['GlobalScale'])))" \
+    "$tmp/j.json" "$tmp/jm.json"
+  check "mean pose moves the limbs" python3 -c "import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:])
+sys.exit(not max(abs(x-y) for x,y in zip(a['20']['LeftHand_rx'],b['20']['LeftHand_rx']))>10)" \
+    "$tmp/j.json" "$tmp/jm.json"
   check "bad frames" fails_with "frames '0:5000'" "$bin" pose --character="$ddc/ddc.character" \
     --motion="$ddc/skeletoolToGTPose/poseAngles.motion" --frames=0:5000 --joints_out="$tmp/x.json"
   check "no half-written output" [ ! -e "$tmp/x.json" ]

@@ -10,6 +10,7 @@
 #include <random>
 #include <thread>
 
+#include "core/heap_reuse.h"
 #include "io/json_util.h"
 #include "learn/energy_bridge.h"
 #include "learn/posenet.h"
@@ -66,6 +67,7 @@ void BM_PoseNetTrainingStep(benchmark::State& state) {
     return;
   }
   torch::set_num_threads(std::max(1u, std::thread::hardware_concurrency()));
+  KeepFreedHeapForReuse();
   const int input = static_cast<int>(state.range(0));
   const ResNetDepth depth = state.range(1) == 50 ? ResNetDepth::k50 : ResNetDepth::k18;
   const Batch& batch = TheBatch();
@@ -106,6 +108,7 @@ void BM_MonocularFrame(benchmark::State& state) {
     return;
   }
   torch::set_num_threads(std::max(1u, std::thread::hardware_concurrency()));
+  KeepFreedHeapForReuse();
   const Character& character = *scene->character;
   const std::string run = testing::TempDir("learn_benchmark_run");
   const std::vector<int> regressed = RegressedDofs(character.skeleton);

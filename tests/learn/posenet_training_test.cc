@@ -52,10 +52,17 @@ TEST(PoseNetTraining, ResumedRunContinuesExactlyAndWritesItsFiles) {
   const std::vector<std::string> whole = LossColumns(options.out + "/log.csv");
   ASSERT_EQ(whole.size(), 7u);  // header + 6 iterations
   EXPECT_EQ(whole[0], "iteration,loss_total,keypoint,limit,lr");
+  // The record holds the head's starting pose (the mean MVBL pose of the training frames).
+  const nlohmann::json run = ReadJsonFile(options.out + "/run.json");
+  EXPECT_EQ(run.at("initial_pose").size(), 107u);
+  EXPECT_EQ(run.at("options").at("mean_pose_frames"), 100);
 
   options.out = dir + "/stopped";
   options.stop_after = 3;  // killed after iteration 3; the last checkpoint is at 2
   EXPECT_FALSE(TrainPoseNet(options, progress));
+  // A run still in training infers with its last checkpoint's model.
+  InferPoseNet({options.out, options.dataset, "cam01", "", dir + "/partial"}, progress);
+  EXPECT_EQ(ReadJsonFile(dir + "/partial/report.json")["checkpoint_iteration"], 2);
   options.stop_after = -1;
   ASSERT_TRUE(TrainPoseNet(options, progress));
   EXPECT_NE(progress.str().find("resuming"), std::string::npos);
