@@ -16,6 +16,7 @@ DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the pa
 DEFINE_int32(iterations, deepcap::PoseNetTrainingOptions().iterations, "training iterations");
 DEFINE_int32(batch, 32, "samples per iteration");
 DEFINE_double(lr, 1e-4, "Adam's learning rate");
+DEFINE_string(lr_schedule, "cosine", "constant, or cosine (down to 1% of --lr over the run)");
 DEFINE_string(landmark_schedule, "0,300,600",
               "iterations from which the torso, limb and extremity landmarks count (lambda_m)");
 DEFINE_bool(augment, true, "random brightness, contrast, saturation and hue");
@@ -51,6 +52,7 @@ int RunTrain() {
   options.iterations = FLAGS_iterations;
   options.batch = FLAGS_batch;
   options.lr = FLAGS_lr;
+  options.lr_schedule = FLAGS_lr_schedule;
   options.landmark_schedule = FLAGS_landmark_schedule;
   options.augment = FLAGS_augment;
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);

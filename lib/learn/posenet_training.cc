@@ -24,6 +24,7 @@
 #include "learn/crop_cache.h"
 #include "learn/energy_bridge.h"
 #include "learn/landmark_schedule.h"
+#include "learn/learning_rate.h"
 #include "learn/loss_plot.h"
 #include "learn/mean_training_pose.h"
 #include "learn/posenet.h"
@@ -46,6 +47,7 @@ nlohmann::json OptionsToJson(const PoseNetTrainingOptions& o) {
           {"iterations", o.iterations},
           {"batch", o.batch},
           {"lr", o.lr},
+          {"lr_schedule", o.lr_schedule},
           {"landmark_schedule", o.landmark_schedule},
           {"crop_margin", o.crop_margin},
           {"augment", o.augment},
@@ -68,6 +70,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   if (options.out.empty()) throw Error("--out: expected a run folder");
   if (options.iterations < 1 || options.batch < 1 || options.input < 16 || !(options.lr > 0))
     throw Error("train: expected iterations, batch >= 1, input >= 16 and lr > 0");
+  CheckLearningRateSchedule(options.lr_schedule);
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -219,6 +222,9 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
       samples[s] = EnergySample();
       samples[s].observations = &batch_observations[s];
     }
+    const double lr = LearningRate(options.lr_schedule, options.lr, iteration, options.iterations);
+    for (auto& group : optimiser.param_groups())
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     optimiser.zero_grad();
     const torch::Tensor outputs = net->forward(torch::stack(images).to(device));
     BridgeResult result;
@@ -237,7 +243,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
                << "\n";
     char row[256];
     std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%g,%.4f", iteration, loss.item<double>(),
-                  per_term[0], per_term[1], options.lr, seconds);
+                  per_term[0], per_term[1], lr, seconds);
     log_rows.push_back(row);
     ++done;
     const double elapsed = SecondsSince(began);

@@ -34,7 +34,8 @@ struct PoseNetTrainingOptions {
   int input = 128;
   int iterations = 4000;
   int batch = 32;
-  double lr = 1e-4;  // Adam
+  double lr = 1e-4;                    // Adam's base rate
+  std::string lr_schedule = "cosine";  // learn/learning_rate.h
   // The iterations from which the torso, limb and extremity landmarks count.
   std::string landmark_schedule = "0,300,600";
   double crop_margin = 0.2;
