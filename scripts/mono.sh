@@ -15,7 +15,7 @@ case "$recipe" in
     json=datasets/ddc_studio.json; train_frames=""; test_frames=""
     [ -f "$ddc/ddc.character" ] || { echo "mono: $ddc/ddc.character not found" >&2; exit 1; } ;;
   bcn)  # BCN_Epileptic: train on CMU 01_01 (every 3rd frame at 120 fps), test on 01_03's first 33 s
-    json=datasets/cmu_bcn_studio.json; train_frames="0:2752:3"; test_frames="0:4000:20" ;;
+    json=datasets/cmu_bcn_studio.json; train_frames="0:2751:3"; test_frames="0:4000:20" ;;
   *) echo "mono: expected ddc or bcn, found '$recipe'" >&2; exit 1 ;;
 esac
 scripts/setup.sh
