@@ -41,6 +41,8 @@ const Command kCommands[] = {
      "train PoseNet on a sequence with weak multi-view supervision through the Ceres losses"},
     {"infer", RunInfer,
      "monocular capture with a trained PoseNet run from one camera (--run, --input_camera)"},
+    {"render", RunRender,
+     "the predicted mesh shaded over the input frames beside a second view (MP4 or PNGs)"},
     {"build-graph", RunBuildGraph,
      "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},
 };
@@ -95,6 +97,14 @@ int main(int argc, char** argv) {
   int flag_argc = argc - 1;
   char** flag_argv = argv + 1;
   gflags::SetUsageMessage(std::string("deepcap ") + command->name + ": " + command->help);
+  // gflags' own --help also lists the flags torch's libraries define (caffe2_*, pthreadpool);
+  // ours live in apps/ (--helpfull still shows every flag).
+  for (int i = 1; i < flag_argc; ++i) {
+    if (std::strcmp(flag_argv[i], "--help") == 0 || std::strcmp(flag_argv[i], "-help") == 0) {
+      gflags::ShowUsageWithFlagsRestrict(flag_argv[0], "apps/");
+      return 0;
+    }
+  }
   gflags::ParseCommandLineFlags(&flag_argc, &flag_argv, true);
   if (flag_argc > 1) {
     std::fprintf(stderr, "deepcap %s: unexpected argument '%s'\n", command->name, flag_argv[1]);

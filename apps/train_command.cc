@@ -5,8 +5,10 @@
 // ETA and the loss per term; RUN/run.json, log.csv, loss.png, checkpoints; started again with the
 // same flags, a killed run resumes exactly.
 #include <iostream>
+#include <stdexcept>
 
 #include "apps/commands.h"
+#include "core/string_list.h"
 #include "learn/posenet_training.h"
 
 DEFINE_string(net, "posenet", "the network to train: posenet");
@@ -20,6 +22,9 @@ DEFINE_string(lr_schedule, "cosine", "constant, or cosine (down to 1% of --lr ov
 DEFINE_string(landmark_schedule, "0,300,600",
               "iterations from which the torso, limb and extremity landmarks count (lambda_m)");
 DEFINE_bool(augment, true, "random brightness, contrast, saturation and hue");
+DEFINE_string(crop_jitter, "0.1,0.05",
+              "geometric crop augmentation ZOOM,SHIFT: a zoom from [1 - ZOOM, 1 + ZOOM] and a "
+              "shift of up to SHIFT of the side per axis (0,0: off)");
 DEFINE_int32(checkpoint_every, 200, "iterations between checkpoints");
 DEFINE_string(device, "cpu", "torch device (cpu, or cuda with a CUDA build of LibTorch)");
 DEFINE_string(init, "",
@@ -55,6 +60,15 @@ int RunTrain() {
   options.lr_schedule = FLAGS_lr_schedule;
   options.landmark_schedule = FLAGS_landmark_schedule;
   options.augment = FLAGS_augment;
+  const std::vector<std::string> jitter = SplitList(FLAGS_crop_jitter);
+  try {
+    if (jitter.size() != 2) throw std::invalid_argument("two values");
+    options.crop_scale_jitter = std::stod(jitter[0]);
+    options.crop_shift_jitter = std::stod(jitter[1]);
+  } catch (const std::exception&) {
+    throw Error("--crop_jitter: expected ZOOM,SHIFT (e.g. 0.1,0.05), found '" + FLAGS_crop_jitter +
+                "'");
+  }
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
   options.threads = FLAGS_threads;
   options.checkpoint_every = FLAGS_checkpoint_every;

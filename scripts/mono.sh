@@ -3,7 +3,10 @@
 # test splits of a studio recipe -> train PoseNet with weak multi-view supervision (the CPU
 # defaults) -> infer on the test split from one camera -> eval, printing the table with MVBL
 # (all cameras), the true pose and the mean training pose beside it.
-# Usage: scripts/mono.sh [ddc|bcn]   (default: ddc when ../shared is present, else bcn)
+# Usage: scripts/mono.sh [ddc|bcn|bcn_heldout]   (default: ddc when ../shared is present, else bcn)
+#   bcn: the recipe's splits, train on CMU 01_01 (jumps), test on 01_03 (climb, hang, swing): poses
+#        the training never shows. bcn_heldout: 01_03 alone, split in time as DDC's recipe is
+#        (train on its first 3400 frames, test on the 1111 after them).
 # Every stage resumes when the script is started again (synth and train continue where they
 # stopped); delete out/mono/<recipe> to start over. Extra train flags: MONO_TRAIN_FLAGS.
 set -euo pipefail
@@ -12,11 +15,15 @@ ddc=../shared/data/ddc
 recipe=${1:-$([ -f "$ddc/ddc.character" ] && echo ddc || echo bcn)}
 case "$recipe" in
   ddc)  # the DDC actor's captured motion: train 0:800, test 800:1000 (25 fps)
-    json=datasets/ddc_studio.json; train_frames=""; test_frames=""
+    json=datasets/ddc_studio.json; train_frames=""; test_frames=""; train_split=(--split=train)
     [ -f "$ddc/ddc.character" ] || { echo "mono: $ddc/ddc.character not found" >&2; exit 1; } ;;
   bcn)  # BCN_Epileptic: train on CMU 01_01 (every 3rd frame at 120 fps), test on 01_03's first 33 s
-    json=datasets/cmu_bcn_studio.json; train_frames="0:2751:3"; test_frames="0:4000:20" ;;
-  *) echo "mono: expected ddc or bcn, found '$recipe'" >&2; exit 1 ;;
+    json=datasets/cmu_bcn_studio.json; train_frames="0:2751:3"; test_frames="0:4000:20"
+    train_split=(--split=train) ;;
+  bcn_heldout)  # BCN_Epileptic on 01_03: every 4th of frames 0:3400 to train, every 5th after
+    json=datasets/cmu_bcn_studio.json; train_frames="0:3400:4"; test_frames="3400:4511:5"
+    train_split=(--split=test) ;;
+  *) echo "mono: expected ddc, bcn or bcn_heldout, found '$recipe'" >&2; exit 1 ;;
 esac
 scripts/setup.sh
 bin=build/bin/deepcap
@@ -26,7 +33,8 @@ start=$(date +%s)
 stage() { echo "== mono ($recipe, $(( $(date +%s) - start )) s): $* =="; }
 
 stage "synth the train split (all cameras)"
-"$bin" synth --recipe="$json" --split=train ${train_frames:+--frames=$train_frames} --out="$out/train"
+"$bin" synth --recipe="$json" "${train_split[@]}" ${train_frames:+--frames=$train_frames} \
+  --out="$out/train"
 stage "synth the test split"
 "$bin" synth --recipe="$json" --split=test ${test_frames:+--frames=$test_frames} --out="$out/test"
 stage "train PoseNet (CPU defaults; resumes)"
@@ -34,6 +42,8 @@ stage "train PoseNet (CPU defaults; resumes)"
 "$bin" train --net=posenet --dataset="$out/train" --out="$out/posenet" ${MONO_TRAIN_FLAGS:-}
 stage "infer from cam00 alone"
 "$bin" infer --run="$out/posenet" --dataset="$out/test" --input_camera=cam00 --out="$out/pred"
+"$bin" infer --run="$out/posenet" --dataset="$out/test" --input_camera=cam00 --smooth=5 \
+  --out="$out/pred_smooth"
 stage "context rows: MVBL pose stage (all cameras), the true pose, the mean training pose"
 "$bin" mvbl --dataset="$out/test" --stages=pose --out="$out/mvbl" > /dev/null
 mkdir -p "$out/true_pose" "$out/mean_pose"
@@ -47,7 +57,8 @@ character=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['cha
   --meshes_out="$out/mean_pose/meshes.meshes" > /dev/null
 stage "eval (14 joints, every test frame, cam00's view for the surface)"
 "$bin" eval --dataset="$out/test" --input_camera=cam00 --joints=14 --pose_every=1 \
-  --surface_every=10 --compare="$out/pred,$out/mvbl,$out/true_pose,$out/mean_pose" \
-  --labels="PoseNet (cam00),MVBL (all cameras),true pose,mean training pose" \
+  --surface_every=10 \
+  --compare="$out/pred,$out/pred_smooth,$out/mvbl,$out/true_pose,$out/mean_pose" \
+  --labels="PoseNet (cam00),PoseNet + smoothing (5),MVBL (all cameras),true pose,mean training pose" \
   --out="$out/table.json" --plot="$out/pck.png"
 echo "mono: $recipe done in $(( $(date +%s) - start )) s; outputs in $out/"

@@ -1,5 +1,7 @@
 #include "eval/evaluation.h"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -59,6 +61,12 @@ class PredictedSurfaces {
     }
   }
   bool available() const { return available_; }
+  bool Has(int frame) const {
+    if (fs::exists(meshes_path_))
+      return std::find(meshes_.frame_ids.begin(), meshes_.frame_ids.end(), frame) !=
+             meshes_.frame_ids.end();
+    return fs::exists(FramePath(dir_, frame, "ply")) || fs::exists(FramePath(dir_, frame, "obj"));
+  }
 
   // Faces and vertices of `frame`; throws Error naming the file and frame when absent.
   void Get(int frame, std::vector<Eigen::Vector3i>* faces, std::vector<Eigen::Vector3d>* vertices) {
@@ -102,6 +110,28 @@ class PredictedSurfaces {
   std::vector<Eigen::Vector3i> faces_;
   MeshSequence meshes_;
 };
+
+// The acceleration error over every sequence frame with a predicted mesh.
+AccelerationSummary EvaluateJitter(const Sequence& sequence, PredictedSurfaces* surfaces) {
+  const std::vector<int>& all = sequence.info().frames;
+  int step = INT_MAX;
+  for (size_t i = 1; i < all.size(); ++i) step = std::min(step, all[i] - all[i - 1]);
+  const MeshSequence truth = sequence.ReadGroundTruthMeshes();
+  std::map<int, size_t> truth_index;
+  for (size_t i = 0; i < truth.frame_ids.size(); ++i) truth_index[truth.frame_ids[i]] = i;
+  std::vector<int> ids;
+  std::vector<std::vector<Eigen::Vector3d>> predicted, ground_truth;
+  std::vector<Eigen::Vector3i> faces;
+  for (int frame : all) {
+    const auto t = truth_index.find(frame);
+    if (t == truth_index.end() || !surfaces->Has(frame)) continue;
+    ids.push_back(frame);
+    predicted.emplace_back();
+    surfaces->Get(frame, &faces, &predicted.back());
+    ground_truth.push_back(truth.frames[t->second]);
+  }
+  return EvaluateAcceleration(ids, predicted, ground_truth, step == INT_MAX ? 1 : step);
+}
 
 nlohmann::json NumberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -171,6 +201,8 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options) {
                                                     vertices, translation, masks));
       }
       report.surface_summary = SummarizeSurface(report.surface);
+      if (fs::exists(sequence.GroundTruthMeshesPath()))
+        report.acceleration = EvaluateJitter(sequence, &surfaces);
     }
   }
   return report;
@@ -193,6 +225,12 @@ nlohmann::json ReportToJson(const EvaluationReport& report) {
   j["frames_surface"] = report.surface_summary ? report.surface_summary->frames : 0;
   j["joint_set"] = NumJoints(report.joints);
   j["input_camera"] = report.input_camera;
+  const double nan = std::nan("");
+  const AccelerationSummary a = report.acceleration.value_or(AccelerationSummary{0, nan, nan, nan});
+  j["accel_error_mm"] = NumberOrNull(a.error_mm);
+  j["accel_mm"] = NumberOrNull(a.predicted_mm);
+  j["accel_gt_mm"] = NumberOrNull(a.ground_truth_mm);
+  j["frames_accel"] = a.frames;
   return j;
 }
 
@@ -202,9 +240,9 @@ std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
   for (const std::string& l : labels) label_width = std::max(label_width, l.size());
   std::ostringstream out;
   char header[256];
-  std::snprintf(header, sizeof(header), "%-*s %8s %8s %8s %12s %8s %8s %8s\n",
+  std::snprintf(header, sizeof(header), "%-*s %8s %8s %8s %12s %8s %8s %8s %10s\n",
                 static_cast<int>(label_width), "Method", "GLE(mm)", "3DPCK", "AUC", "MPJPE-PA(mm)",
-                "AMVIoU", "RVIoU", "SVIoU");
+                "AMVIoU", "RVIoU", "SVIoU", "Accel(mm)");
   out << header;
   for (size_t i = 0; i < reports.size(); ++i) {
     const EvaluationReport& r = reports[i];
@@ -215,12 +253,14 @@ std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
                   i < labels.size() ? labels[i].c_str() : "");
     out << label << ' ' << Cell(r.pose_summary.gle_mm, 8) << ' ' << Cell(r.pose_summary.pck, 8)
         << ' ' << Cell(r.pose_summary.auc, 8) << ' ' << Cell(r.pose_summary.mpjpe_pa_mm, 12) << ' '
-        << Cell(s.amv_iou, 8) << ' ' << Cell(s.rv_iou, 8) << ' ' << Cell(s.sv_iou, 8) << '\n';
+        << Cell(s.amv_iou, 8) << ' ' << Cell(s.rv_iou, 8) << ' ' << Cell(s.sv_iou, 8) << ' '
+        << Cell(r.acceleration ? r.acceleration->error_mm : nan, 10) << '\n';
   }
   if (!reports.empty()) {
     out << "(" << NumJoints(reports[0].joints) << " joints, " << reports[0].pose_summary.frames
         << " pose frames, " << (reports[0].surface_summary ? reports[0].surface_summary->frames : 0)
-        << " surface frames, input camera " << reports[0].input_camera << ")\n";
+        << " surface frames, input camera " << reports[0].input_camera
+        << "; Accel: mean vertex acceleration error, mm/frame^2)\n";
   }
   return out.str();
 }

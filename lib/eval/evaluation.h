@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/jitter_metrics.h"
 #include "eval/pose_metrics.h"
 #include "eval/surface_metrics.h"
 
@@ -33,6 +34,8 @@ struct EvaluationReport {
   PoseSummary pose_summary;
   std::vector<SurfaceFrameMetrics> surface;
   std::optional<SurfaceSummary> surface_summary;  // absent without predicted meshes
+  // Over every frame with predicted and true meshes (eval/jitter_metrics.h); absent without.
+  std::optional<AccelerationSummary> acceleration;
 };
 
 // Throws Error naming the file, frame and landmark when the prediction misses what the protocol
@@ -40,7 +43,8 @@ struct EvaluationReport {
 EvaluationReport RunEvaluation(const EvaluationOptions& options);
 
 // {"GLE_mm","PCK3D","AUC","MPJPE_PA_mm","AMVIoU","RVIoU","SVIoU","frames_pose","frames_surface",
-//  "joint_set","input_camera"}; absent or undefined values are null.
+//  "joint_set","input_camera","accel_error_mm","accel_mm","accel_gt_mm","frames_accel"}; absent
+// or undefined values are null.
 nlohmann::json ReportToJson(const EvaluationReport& report);
 // A paper-style table, one row per report.
 std::string FormatReportTable(const std::vector<EvaluationReport>& reports,

@@ -90,4 +90,17 @@ void JitterColours(const ColourJitter& jitter, std::mt19937* rng, cv::Mat* bgr) 
   bgr->setTo(cv::Scalar::all(0), background);
 }
 
+void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr) {
+  if (bgr->empty() || bgr->rows != bgr->cols) throw Error("JitterCropGeometry: expected a square");
+  auto uniform = [&](double x) { return std::uniform_real_distribution<double>(-x, x)(*rng); };
+  const double zoom = 1.0 + uniform(jitter.scale);
+  const double side = bgr->cols, c = 0.5 * (side - 1);  // the centre, pixel-centre coordinates
+  const double dx = uniform(jitter.shift) * side, dy = uniform(jitter.shift) * side;
+  const cv::Matx23d out_from_in(zoom, 0, c - zoom * c + dx, 0, zoom, c - zoom * c + dy);
+  cv::Mat out;
+  cv::warpAffine(*bgr, out, out_from_in, bgr->size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                 cv::Scalar::all(0));
+  *bgr = out;
+}
+
 }  // namespace deepcap

@@ -37,4 +37,14 @@ struct ColourJitter {
 };
 void JitterColours(const ColourJitter& jitter, std::mt19937* rng, cv::Mat* bgr);
 
+// Geometric augmentation of a crop, as if its box had been drawn from noisier detections: a zoom
+// about the crop's centre by a factor from [1 - scale, 1 + scale] and a shift of each axis by a
+// fraction of the side from [-shift, shift]; what comes in from outside is black (background).
+// Only the input changes: the losses see every camera's detections, not the crop, so the labels
+// stay exact.
+struct CropGeometryJitter {
+  double scale = 0.1, shift = 0.05;
+};
+void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr);
+
 }  // namespace deepcap

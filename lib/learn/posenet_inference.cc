@@ -19,6 +19,7 @@
 #include "io/sequence.h"
 #include "io/skeletool_meshes.h"
 #include "io/skeletool_motion.h"
+#include "layers/temporal_smoothing.h"
 #include "learn/posenet_predictor.h"
 #include "losses/observations.h"
 
@@ -88,6 +89,13 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
     if ((f + 1) % 20 == 0 || f + 1 == frames.size())
       progress << "infer: " << f + 1 << "/" << frames.size() << " frames\n";
   }
+  nlohmann::json smoothing = nullptr;
+  if (options.smooth) {
+    TemporalFilterOptions filter = options.smoothing;
+    filter.fps = sequence.info().fps;
+    SmoothPrediction(filter, &landmarks_out, &meshes);
+    smoothing = SmoothingToJson(filter);
+  }
   std::filesystem::create_directories(options.out);
   const Eigen::Matrix3d& r = world_from_model.rotation;
   WriteFramePoints(options.out + "/landmarks3d.json", landmarks_out);
@@ -102,6 +110,7 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
        {"input_camera", cam.name},
        {"world_from_model_rotation",
         {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}}},
+       {"smoothing", smoothing},
        {"frames", per_frame},
        {"skipped_frames", skipped}});
 }

@@ -8,12 +8,16 @@
 //                     (world = W model + t with W = ModelFrameOfCamera; W and each frame's t
 //                     are in report.json)
 //   report.json       per frame: milliseconds for crop, network and alignment + skinning
+// With smoothing on, landmarks3d.json and meshes.meshes are filtered over time
+// (layers/temporal_smoothing.h; recorded in report.json) and motion.motion stays per frame.
 // Frames without usable detections in the input camera are skipped and listed in the report.
 // This header keeps torch out of its includes.
 #pragma once
 
 #include <ostream>
 #include <string>
+
+#include "core/temporal_filter.h"
 
 namespace deepcap {
 
@@ -25,6 +29,8 @@ struct PoseNetInferenceOptions {
   std::string out;           // PRED
   int threads = 0;           // 0: all cores
   std::string device = "cpu";
+  bool smooth = false;  // filter the output over time with `smoothing`
+  TemporalFilterOptions smoothing;
 };
 
 void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress);

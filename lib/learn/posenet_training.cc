@@ -51,6 +51,7 @@ nlohmann::json OptionsToJson(const PoseNetTrainingOptions& o) {
           {"landmark_schedule", o.landmark_schedule},
           {"crop_margin", o.crop_margin},
           {"augment", o.augment},
+          {"crop_jitter", {o.crop_scale_jitter, o.crop_shift_jitter}},
           {"seed", o.seed},
           {"checkpoint_every", o.checkpoint_every},
           {"init", o.init},
@@ -70,6 +71,9 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   if (options.out.empty()) throw Error("--out: expected a run folder");
   if (options.iterations < 1 || options.batch < 1 || options.input < 16 || !(options.lr > 0))
     throw Error("train: expected iterations, batch >= 1, input >= 16 and lr > 0");
+  if (!(options.crop_scale_jitter >= 0 && options.crop_scale_jitter < 1 &&
+        options.crop_shift_jitter >= 0 && options.crop_shift_jitter < 1))
+    throw Error("--crop_jitter: expected a zoom and a shift range in [0, 1)");
   CheckLearningRateSchedule(options.lr_schedule);
   const int threads = options.threads > 0
                           ? options.threads
@@ -210,10 +214,11 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     for (int s = 0; s < options.batch; ++s) {
       const int item = cache.valid[pick(rng)];
       cv::Mat crop = cache.Crop(item).clone();
-      if (options.augment) {
-        std::mt19937 jitter_rng(static_cast<uint32_t>(rng()));
-        JitterColours(ColourJitter(), &jitter_rng, &crop);
-      }
+      std::mt19937 jitter_rng(static_cast<uint32_t>(rng()));
+      if (options.augment) JitterColours(ColourJitter(), &jitter_rng, &crop);
+      if (options.crop_scale_jitter > 0 || options.crop_shift_jitter > 0)
+        JitterCropGeometry({options.crop_scale_jitter, options.crop_shift_jitter}, &jitter_rng,
+                           &crop);
       images.push_back(CropToInput(crop));
       const int camera = cache.items[item].camera;
       batch_observations[s] = observations[cache.items[item].frame_index];

@@ -39,7 +39,9 @@ struct PoseNetTrainingOptions {
   // The iterations from which the torso, limb and extremity landmarks count.
   std::string landmark_schedule = "0,300,600";
   double crop_margin = 0.2;
-  bool augment = true;
+  bool augment = true;  // colour jitter (learn/crop.h)
+  // Geometric crop jitter (learn/crop.h): zoom and shift ranges; 0, 0 is off.
+  double crop_scale_jitter = 0.1, crop_shift_jitter = 0.05;
   uint64_t seed = 1;
   int threads = 0;  // 0: all cores
   int checkpoint_every = 200;

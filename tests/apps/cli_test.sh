@@ -111,6 +111,15 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
     "$bin" mvbl --dataset="$tmp/seq" --stages=pose --out="$tmp/r3"
   check "mvbl bad shard" fails_with "--shard" "$bin" mvbl --dataset="$tmp/seq" --shard=2/2 --out="$tmp/m2"
   check "mvbl unknown camera" fails_with "cam99" "$bin" mvbl --dataset="$tmp/seq" --cameras=cam99 --out="$tmp/m3"
+  "$bin" render --dataset="$tmp/seq" --prediction="$tmp/r1" --height=120 --out="$tmp/video.mp4" \
+    > "$tmp/render.txt" 2> /dev/null
+  check "render writes a video or frames" bash -c "[ -s '$tmp/video.mp4' ] || ls '$tmp'/video/*.png > /dev/null"
+  check "render names the side view" grep -q "input view | cam" "$tmp/render.txt"
+  check "render unknown camera" fails_with "cam99" "$bin" render --dataset="$tmp/seq" \
+    --prediction="$tmp/r1" --camera=cam99 --out="$tmp/x.mp4"
+  check "render without meshes" fails_with "meshes.meshes" "$bin" render --dataset="$tmp/seq" \
+    --prediction="$tmp/seq" --out="$tmp/x.mp4"
+  check "render leaves no video behind on error" [ ! -e "$tmp/x.mp4" ]
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
   check "synth unknown split" fails_with "no split 'nope'" "$bin" synth \
     --recipe="$here/datasets/cmu_bcn_studio.json" --split=nope --out="$tmp/seq3"
@@ -134,6 +143,10 @@ fi
 check "missing character" fails_with "not found" "$bin" info --character="$tmp/none.character"
 printf 'skeletool character file v1.0\nbogus\n' > "$tmp/bad.character"
 check "bad character names file and line" fails_with "bad.character:2" "$bin" info --character="$tmp/bad.character"
+"$bin" train --help > "$tmp/help" 2>&1
+check "help exits 0" [ $? -eq 0 ]
+check "help lists the command's flags" grep -q -e "-crop_jitter" "$tmp/help"
+check "help leaves out torch's flags" bash -c "! grep -q caffe2 '$tmp/help'"
 "$bin" frobnicate > /dev/null 2>&1 && { echo "FAILED: unknown command exits 0"; failures=$((failures + 1)); }
 
 echo "cli: $passed passed, $failures failed, $skipped skipped"

@@ -88,6 +88,11 @@ TEST_F(EvaluationTest, GroundTruthScoresPerfectly) {
   EXPECT_EQ(j["input_camera"], report.input_camera);
   EXPECT_FALSE(report.input_camera.empty());
   EXPECT_DOUBLE_EQ(j["PCK3D"].get<double>(), 100.0);
+  // Jitter over frames 41 and 42 (both neighbours present): none against itself.
+  ASSERT_TRUE(report.acceleration.has_value());
+  EXPECT_EQ(j["frames_accel"], 2);
+  EXPECT_NEAR(j["accel_error_mm"].get<double>(), 0.0, 1e-9);
+  EXPECT_GT(j["accel_gt_mm"].get<double>(), 0.0);
 
   const std::string csv = *dir_ + "/frames.csv", png = *dir_ + "/pck.png";
   WritePerFrameCsv(csv, report, {"a", "b", "c"});
@@ -111,6 +116,20 @@ TEST_F(EvaluationTest, GlobalOffsetCountsOnlyInGle) {
   EXPECT_NEAR(report.pose_summary.mpjpe_pa_mm, 0.0, 1e-6);
   ASSERT_TRUE(report.surface_summary.has_value());
   EXPECT_DOUBLE_EQ(report.surface_summary->amv_iou, 100.0);  // the gt translation undoes it
+  ASSERT_TRUE(report.acceleration.has_value());
+  EXPECT_NEAR(report.acceleration->error_mm, 0.0, 1e-9);  // a constant offset has none
+}
+
+TEST_F(EvaluationTest, JitterCountsInTheAccelerationError) {
+  // Frame 41 of the truth moved by 2 mm in z: a = +-2 and -4 mm/frame^2 at frames 41, 42.
+  const std::string dir = GroundTruthPrediction("jittered", Eigen::Vector3d::Zero());
+  MeshSequence m = ReadSkeletoolMeshes(dir + "/meshes.meshes");
+  for (auto& v : m.frames[1]) v.z() += 2;
+  WriteSkeletoolMeshes(dir + "/meshes.meshes", m);
+  const EvaluationReport report = RunEvaluation(Options(dir));
+  ASSERT_TRUE(report.acceleration.has_value());
+  EXPECT_EQ(report.acceleration->frames, 2);
+  EXPECT_NEAR(report.acceleration->error_mm, (4 + 2) / 2.0, 1e-6);
 }
 
 TEST_F(EvaluationTest, NoMeshesGiveNullSurfaceMetrics) {

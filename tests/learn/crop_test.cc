@@ -65,5 +65,61 @@ TEST(Crop, JitterIsSeededKeepsTheBackgroundAndChangesColours) {
   EXPECT_LE(cv::norm(d, image, cv::NORM_INF), 2.0);
 }
 
+// The centroid of the bright pixels of a crop.
+Eigen::Vector2d BrightCentroid(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  const cv::Moments m = cv::moments(grey > 128, true);
+  return Eigen::Vector2d(m.m10 / m.m00, m.m01 / m.m00);
+}
+
+TEST(Crop, GeometryJitterZoomsAboutTheCentreAndShiftsWithinItsRange) {
+  // A 65 px crop (centre pixel 32) with a bright 3 x 3 square centred at (52, 22).
+  cv::Mat image(65, 65, CV_8UC3, cv::Scalar(90, 90, 90));
+  image(cv::Rect(51, 21, 3, 3)) = cv::Scalar(255, 255, 255);
+  const Eigen::Vector2d centre(32, 32), dot = BrightCentroid(image);
+  ASSERT_NEAR((dot - Eigen::Vector2d(52, 22)).norm(), 0.0, 1e-9);
+
+  cv::Mat same = image.clone();
+  std::mt19937 rng(3);
+  JitterCropGeometry({0, 0}, &rng, &same);
+  EXPECT_EQ(cv::norm(same, image, cv::NORM_INF), 0.0);
+
+  // Zoom alone: the dot moves along the ray from the centre, by a factor within the range.
+  for (uint32_t seed = 0; seed < 5; ++seed) {
+    cv::Mat zoomed = image.clone();
+    std::mt19937 zoom_rng(seed);
+    JitterCropGeometry({0.2, 0}, &zoom_rng, &zoomed);
+    const Eigen::Vector2d moved = BrightCentroid(zoomed) - centre, before = dot - centre;
+    const double factor = moved.norm() / before.norm();
+    EXPECT_GE(factor, 0.8 - 0.02);
+    EXPECT_LE(factor, 1.2 + 0.02);
+    EXPECT_NEAR(moved.normalized().dot(before.normalized()), 1.0, 1e-3) << seed;
+  }
+  // Shift alone: the dot moves by at most shift x side per axis; seeded.
+  cv::Mat a = image.clone(), b = image.clone();
+  std::mt19937 one(9), again(9);
+  JitterCropGeometry({0, 0.1}, &one, &a);
+  JitterCropGeometry({0, 0.1}, &again, &b);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  const Eigen::Vector2d shift = BrightCentroid(a) - dot;
+  EXPECT_GT(shift.norm(), 0.0);
+  EXPECT_LE(shift.cwiseAbs().maxCoeff(), 0.1 * 65 + 0.02);
+  // What comes in from outside is black: a zoom out blackens the corners.
+  int zoom_outs = 0;
+  for (uint32_t seed = 0; seed < 8; ++seed) {
+    cv::Mat out = image.clone();
+    std::mt19937 zoom_rng(seed);
+    JitterCropGeometry({0.5, 0}, &zoom_rng, &out);
+    if ((BrightCentroid(out) - centre).norm() >= (dot - centre).norm()) continue;
+    ++zoom_outs;
+    EXPECT_EQ(out.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0)) << seed;
+  }
+  EXPECT_GT(zoom_outs, 0);
+  cv::Mat out(4, 5, CV_8UC3);
+  std::mt19937 small(1);
+  EXPECT_THROW(JitterCropGeometry({0.1, 0}, &small, &out), Error);
+}
+
 }  // namespace
 }  // namespace deepcap
