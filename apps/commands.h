@@ -30,6 +30,7 @@ int RunEval();
 int RunTrain();
 int RunInfer();
 int RunRender();
+int RunAdapt();
 
 // The per-frame sparse Cholesky (SuiteSparse, OpenBLAS) runs faster on one thread than with
 // OpenMP threads spinning against each other on a small machine: one thread unless the user set

@@ -41,6 +41,8 @@ const Command kCommands[] = {
      "train PoseNet on a sequence with weak multi-view supervision through the Ceres losses"},
     {"infer", RunInfer,
      "monocular capture with a trained PoseNet run from one camera (--run, --input_camera)"},
+    {"adapt", RunAdapt,
+     "domain adaptation: fine-tune a PoseNet run on monocular test footage (single-view losses)"},
     {"render", RunRender,
      "the predicted mesh shaded over the input frames beside a second view (MP4 or PNGs)"},
     {"build-graph", RunBuildGraph,

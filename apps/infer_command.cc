@@ -14,6 +14,9 @@ DEFINE_int32(smooth, 0,
              "temporal smoothing of the output vertices and landmarks: a Gaussian over this many "
              "frames (odd; 5: the paper's; 0: off); with --smooth_filter=one_euro any non-zero "
              "value turns the One Euro filter on");
+DEFINE_bool(use_masks, true,
+            "remove the crop's background with the sequence's masks when it has them (false: "
+            "footage without masks, as in the wild)");
 DEFINE_string(smooth_filter, "gaussian", "gaussian or one_euro (causal; see --one_euro)");
 DEFINE_bool(smooth_online, false,
             "causal Gaussian (current and past frames only, for live use; lags ~0.8 sigma)");
@@ -37,6 +40,7 @@ int RunInfer() {
   options.out = FLAGS_out;
   options.threads = FLAGS_threads;
   options.device = FLAGS_device;
+  options.use_masks = FLAGS_use_masks;
   if (FLAGS_smooth < 0) throw Error("--smooth: expected 0 (off) or a frame count");
   options.smooth = FLAGS_smooth > 0;
   options.smoothing.filter = ParseSmoothingFilter(FLAGS_smooth_filter);

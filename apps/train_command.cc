@@ -39,6 +39,7 @@ DECLARE_string(cameras);
 DECLARE_string(frames);
 DECLARE_int64(seed);
 DECLARE_int32(threads);
+DECLARE_bool(use_masks);
 
 namespace deepcap {
 
@@ -60,6 +61,7 @@ int RunTrain() {
   options.lr_schedule = FLAGS_lr_schedule;
   options.landmark_schedule = FLAGS_landmark_schedule;
   options.augment = FLAGS_augment;
+  options.use_masks = FLAGS_use_masks;
   const std::vector<std::string> jitter = SplitList(FLAGS_crop_jitter);
   try {
     if (jitter.size() != 2) throw std::invalid_argument("two values");

@@ -6,7 +6,7 @@
 # Usage: scripts/mono.sh [ddc|bcn|bcn_heldout]   (default: ddc when ../shared is present, else bcn)
 #   bcn: the recipe's splits, train on CMU 01_01 (jumps), test on 01_03 (climb, hang, swing): poses
 #        the training never shows. bcn_heldout: 01_03 alone, split in time as DDC's recipe is
-#        (train on its first 3400 frames, test on the 1111 after them).
+#        (train on its first 3400 frames, test on the 1110 after them).
 # Every stage resumes when the script is started again (synth and train continue where they
 # stopped); delete out/mono/<recipe> to start over. Extra train flags: MONO_TRAIN_FLAGS.
 set -euo pipefail
@@ -21,7 +21,7 @@ case "$recipe" in
     json=datasets/cmu_bcn_studio.json; train_frames="0:2751:3"; test_frames="0:4000:20"
     train_split=(--split=train) ;;
   bcn_heldout)  # BCN_Epileptic on 01_03: every 4th of frames 0:3400 to train, every 5th after
-    json=datasets/cmu_bcn_studio.json; train_frames="0:3400:4"; test_frames="3400:4511:5"
+    json=datasets/cmu_bcn_studio.json; train_frames="0:3400:4"; test_frames="3400:4510:5"
     train_split=(--split=test) ;;
   *) echo "mono: expected ddc, bcn or bcn_heldout, found '$recipe'" >&2; exit 1 ;;
 esac

@@ -8,7 +8,7 @@ packages=(
   build-essential cmake
   libceres-dev libeigen3-dev libopencv-dev libsuitesparse-dev libassimp-dev
   libgflags-dev libgoogle-glog-dev libtorch-dev libgtest-dev libgmock-dev libbenchmark-dev
-  nlohmann-json3-dev libopenblas0-openmp assimp-testmodels python3
+  nlohmann-json3-dev libopenblas0-openmp assimp-testmodels python3 mate-backgrounds
 )
 
 missing=()

@@ -18,7 +18,8 @@ cv::Mat CropCache::Crop(int i) const {
 
 CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frames,
                          const std::vector<FrameObservations>& observations, int size,
-                         double margin, const std::string& run_dir, std::ostream& progress) {
+                         double margin, const std::string& run_dir, std::ostream& progress,
+                         bool use_masks) {
   CropCache cache;
   cache.size = size;
   for (size_t f = 0; f < frames.size(); ++f) {
@@ -40,6 +41,7 @@ CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frame
                                 {"frames", frames},
                                 {"cameras", sequence.info().cameras},
                                 {"items", n}};
+  if (!use_masks) description["masks"] = false;
   for (size_t i = 0; i < n; ++i)
     if (cache.items[i].valid) cache.valid.push_back(static_cast<int>(i));
   cache.bgr.resize(n * bytes);
@@ -70,7 +72,7 @@ CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frame
     cv::Mat crop = cache.Crop(static_cast<int>(i));
     if (item.valid) {
       CropImage(sequence.ReadImage(item.camera, item.frame),
-                sequence.ReadMask(item.camera, item.frame), item.box, size)
+                use_masks ? sequence.ReadMask(item.camera, item.frame) : cv::Mat(), item.box, size)
           .copyTo(crop);
     } else {
       crop.setTo(cv::Scalar::all(0));

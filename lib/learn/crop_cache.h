@@ -34,9 +34,11 @@ struct CropCache {
 };
 
 // Builds (or resumes, or loads) the cache in `run_dir` for `frames` (their observations in the
-// same order) and every camera of the sequence.
+// same order) and every camera of the sequence; the background is removed with the sequence's
+// masks unless `use_masks` is false (footage without masks, as in the wild).
 CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frames,
                          const std::vector<FrameObservations>& observations, int size,
-                         double margin, const std::string& run_dir, std::ostream& progress);
+                         double margin, const std::string& run_dir, std::ostream& progress,
+                         bool use_masks = true);
 
 }  // namespace deepcap

@@ -3,6 +3,8 @@
 #include <torch/nn/init.h>
 #include <torch/torch.h>
 
+#include <filesystem>
+
 #include "core/error.h"
 
 namespace deepcap {
@@ -29,5 +31,22 @@ PoseNetImpl::PoseNetImpl(ResNetDepth depth, int width, const std::vector<double>
 }
 
 torch::Tensor PoseNetImpl::forward(torch::Tensor images) { return head_(backbone_(images)); }
+
+int LoadPoseNetRunWeights(const std::string& run_dir, PoseNet& net) {
+  const std::string final_model = run_dir + "/posenet.pt", checkpoint = run_dir + "/checkpoint.pt";
+  if (std::filesystem::exists(final_model)) {
+    torch::load(net, final_model);
+    return -1;
+  }
+  if (!std::filesystem::exists(checkpoint))
+    throw Error(run_dir + ": expected posenet.pt or checkpoint.pt (a trained PoseNet run)");
+  torch::serialize::InputArchive archive, model;
+  archive.load_from(checkpoint);
+  archive.read("model", model);
+  net->load(model);
+  c10::IValue iteration;
+  archive.read("iteration", iteration);
+  return static_cast<int>(iteration.toInt());
+}
 
 }  // namespace deepcap

@@ -13,6 +13,7 @@
 #include <torch/nn/modules/linear.h>
 #include <torch/nn/pimpl.h>
 
+#include <string>
 #include <vector>
 
 #include "learn/resnet.h"
@@ -37,5 +38,10 @@ class PoseNetImpl final : public torch::nn::Module {
   int outputs_ = 0;
 };
 TORCH_MODULE(PoseNet);
+
+// Loads a PoseNet run's weights into `net` (built with the run's backbone and width): RUN/
+// posenet.pt, or, while the run is still training, the model of RUN/checkpoint.pt. Returns the
+// checkpoint's iteration, or -1 for the final model; throws Error naming the run without either.
+int LoadPoseNetRunWeights(const std::string& run_dir, PoseNet& net);
 
 }  // namespace deepcap

@@ -65,7 +65,8 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
     const auto start = std::chrono::steady_clock::now();
     const std::vector<Eigen::Vector3d> detections = sequence.ReadLandmarkDetections(
         camera, frame, character.landmarks, -1, MissingKeypoints::kNoDetection);
-    const bool masked = std::filesystem::exists(sequence.MaskPath(camera, frame));
+    const bool masked =
+        options.use_masks && std::filesystem::exists(sequence.MaskPath(camera, frame));
     const cv::Mat image = sequence.ReadImage(camera, frame);
     const cv::Mat mask = masked ? sequence.ReadMask(camera, frame) : cv::Mat();
     const double read_ms = MillisecondsSince(start);

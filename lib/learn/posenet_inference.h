@@ -29,7 +29,8 @@ struct PoseNetInferenceOptions {
   std::string out;           // PRED
   int threads = 0;           // 0: all cores
   std::string device = "cpu";
-  bool smooth = false;  // filter the output over time with `smoothing`
+  bool use_masks = true;  // remove the crop's background with the sequence's masks, if any
+  bool smooth = false;    // filter the output over time with `smoothing`
   TemporalFilterOptions smoothing;
 };
 

@@ -36,20 +36,7 @@ PoseNetPredictor::PoseNetPredictor(const Character& character, const std::string
   network_->net = PoseNet(ParseResNetDepth(o.at("backbone")), o.at("width"),
                           std::vector<double>(regressed_.size(), 0.0));
   // A run still in training has no posenet.pt yet: its last checkpoint's model serves.
-  const std::string final_model = run_dir + "/posenet.pt", checkpoint = run_dir + "/checkpoint.pt";
-  if (std::filesystem::exists(final_model)) {
-    torch::load(network_->net, final_model);
-  } else if (std::filesystem::exists(checkpoint)) {
-    torch::serialize::InputArchive archive, model;
-    archive.load_from(checkpoint);
-    archive.read("model", model);
-    network_->net->load(model);
-    c10::IValue iteration;
-    archive.read("iteration", iteration);
-    checkpoint_iteration_ = static_cast<int>(iteration.toInt());
-  } else {
-    throw Error(run_dir + ": expected posenet.pt or checkpoint.pt (a trained PoseNet run)");
-  }
+  checkpoint_iteration_ = LoadPoseNetRunWeights(run_dir, network_->net);
   network_->device = torch::Device(device);
   network_->net->to(network_->device);
   network_->net->eval();

@@ -37,25 +37,30 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Options added later are recorded only when they differ from their defaults, so runs made
+// before them still resume.
 nlohmann::json OptionsToJson(const PoseNetTrainingOptions& o) {
-  return {{"dataset", o.dataset},
-          {"cameras", o.cameras},
-          {"frames", o.frames},
-          {"backbone", o.backbone},
-          {"width", o.width},
-          {"input", o.input},
-          {"iterations", o.iterations},
-          {"batch", o.batch},
-          {"lr", o.lr},
-          {"lr_schedule", o.lr_schedule},
-          {"landmark_schedule", o.landmark_schedule},
-          {"crop_margin", o.crop_margin},
-          {"augment", o.augment},
-          {"crop_jitter", {o.crop_scale_jitter, o.crop_shift_jitter}},
-          {"seed", o.seed},
-          {"checkpoint_every", o.checkpoint_every},
-          {"init", o.init},
-          {"mean_pose_frames", o.mean_pose_frames}};
+  nlohmann::json j = {{"dataset", o.dataset},
+                      {"cameras", o.cameras},
+                      {"frames", o.frames},
+                      {"backbone", o.backbone},
+                      {"width", o.width},
+                      {"input", o.input},
+                      {"iterations", o.iterations},
+                      {"batch", o.batch},
+                      {"lr", o.lr},
+                      {"lr_schedule", o.lr_schedule},
+                      {"landmark_schedule", o.landmark_schedule},
+                      {"crop_margin", o.crop_margin},
+                      {"augment", o.augment},
+                      {"crop_jitter", {o.crop_scale_jitter, o.crop_shift_jitter}},
+                      {"seed", o.seed},
+                      {"checkpoint_every", o.checkpoint_every},
+                      {"init", o.init},
+                      {"mean_pose_frames", o.mean_pose_frames}};
+  if (!o.init_run.empty()) j["init_run"] = o.init_run;
+  if (!o.use_masks) j["use_masks"] = false;
+  return j;
 }
 
 std::string RngState(const std::mt19937_64& rng) {
@@ -114,8 +119,9 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   std::vector<FrameObservations> observations;
   for (int frame : frames)
     observations.push_back(ReadFrameObservations(sequence, frame, character.landmarks));
-  const CropCache cache = BuildCropCache(sequence, frames, observations, options.input,
-                                         options.crop_margin, options.out, progress);
+  const CropCache cache =
+      BuildCropCache(sequence, frames, observations, options.input, options.crop_margin,
+                     options.out, progress, options.use_masks);
   if (cache.valid.empty()) throw Error(options.dataset + ": no training crop has detections");
 
   const Eigen::VectorXd initial_pose =
@@ -131,6 +137,15 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     progress << "train: " << loaded.loaded << " backbone tensors from " << options.init << " ("
              << loaded.ignored.size() << " in the file unused)\n";
     run["pretrained_tensors"] = loaded.loaded;
+  }
+  if (fresh && !options.init_run.empty()) {
+    try {
+      LoadPoseNetRunWeights(options.init_run, net);
+    } catch (const c10::Error& e) {
+      throw Error(options.init_run + ": its PoseNet does not fit this run's (backbone, width, " +
+                  "character): " + e.what_without_backtrace());
+    }
+    progress << "train: starting from the weights of " << options.init_run << "\n";
   }
   if (fresh) {
     run["initial_pose"] =

@@ -39,7 +39,8 @@ struct PoseNetTrainingOptions {
   // The iterations from which the torso, limb and extremity landmarks count.
   std::string landmark_schedule = "0,300,600";
   double crop_margin = 0.2;
-  bool augment = true;  // colour jitter (learn/crop.h)
+  bool augment = true;    // colour jitter (learn/crop.h)
+  bool use_masks = true;  // remove the crops' background with the sequence's masks
   // Geometric crop jitter (learn/crop.h): zoom and shift ranges; 0, 0 is off.
   double crop_scale_jitter = 0.1, crop_shift_jitter = 0.05;
   uint64_t seed = 1;
@@ -51,6 +52,9 @@ struct PoseNetTrainingOptions {
   // Training frames whose MVBL pose-stage mean starts the head (learn/mean_training_pose.h);
   // 0: the rest pose.
   int mean_pose_frames = 100;
+  // A PoseNet run whose weights (all of them) start this one: fine-tuning, e.g. the domain
+  // adaptation of learn/posenet_adaptation.h. Its backbone, width and outputs must match.
+  std::string init_run;
   int stop_after = -1;  // testing: stop after this many iterations of this call
 };
 

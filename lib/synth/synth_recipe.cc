@@ -83,6 +83,7 @@ SynthRecipe ReadSynthRecipe(const std::string& path) {
   Get(j, path, "background", &r.background);
   if (r.background != "green") r.background = Resolve(path, r.background);
   Get(j, path, "jpeg_quality", &r.jpeg_quality);
+  if (j.contains("appearance")) r.appearance = ReadAppearance(j["appearance"], path);
   Get(j, path, "seed", &r.seed);
   if (r.cameras < 1) throw Error(path + ": \"cameras\": expected at least 1");
   return r;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "synth/appearance.h"
 #include "synth/secondary_motion.h"
 
 namespace deepcap {
@@ -33,6 +34,7 @@ struct SynthRecipe {
   double keypoint_swap_rate = 0.01;
   double occlusion_tolerance_mm = 200.0;
   std::string background = "green";  // or a folder of images
+  AppearanceOptions appearance;      // light and camera response (synth/appearance.h)
   int jpeg_quality = 95;
   uint32_t seed = 7;
   nlohmann::json json;  // the recipe as read, stored in sequence.json

@@ -132,8 +132,8 @@ void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::s
     Shading shading;
     shading.light_direction_in_camera =
         -(camera.cam_from_world.rotation * scene.light_in_world).normalized();
-    shading.ambient = 0.35;
-    shading.diffuse = 0.65;
+    shading.ambient = scene.recipe.appearance.ambient;
+    shading.diffuse = scene.recipe.appearance.diffuse;
     shading.texture = scene.texture;
     shading.vertex_rgb = scene.part_colours;
     RasterOutputs what;
@@ -141,6 +141,11 @@ void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::s
     rasterizer->Render(camera, character.mesh, deformed->vertices, what, &shading, buffers);
     cv::Mat image = Background(scene, camera, frame, c);
     buffers->colour.copyTo(image, buffers->coverage);
+    // The camera response draws from its own stream: detections stay those of the same recipe
+    // without it.
+    std::mt19937 response_rng(scene.seed * 2654435761u + static_cast<uint32_t>(frame) * 31u +
+                              static_cast<uint32_t>(c));
+    ApplyCameraResponse(scene.recipe.appearance, &response_rng, &image);
     const std::string cam = camera.name;
     std::snprintf(name, sizeof(name), "%06d", frame);
     WriteImageAtomically(out + "/images/" + cam + "/" + name + ".jpg", image,
@@ -260,6 +265,7 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   std::uniform_real_distribution<double> angle(-0.6, 0.6);
   scene.light_in_world =
       Eigen::Vector3d(std::sin(angle(light_rng)), -1.0, std::sin(angle(light_rng))).normalized();
+  if (recipe.appearance.light_in_world) scene.light_in_world = *recipe.appearance.light_in_world;
   if (!character.mesh.texture_path.empty() && fs::exists(character.mesh.texture_path)) {
     scene.texture = cv::imread(character.mesh.texture_path, cv::IMREAD_COLOR);
   } else {

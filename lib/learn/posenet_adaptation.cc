@@ -1,0 +1,48 @@
+#include "learn/posenet_adaptation.h"
+
+#include "core/error.h"
+#include "io/json_util.h"
+#include "io/sequence.h"
+#include "learn/posenet_training.h"
+
+namespace deepcap {
+
+bool AdaptPoseNet(const PoseNetAdaptationOptions& options, std::ostream& progress) {
+  if (options.run.empty()) throw Error("adapt: expected --run (a trained PoseNet run)");
+  if (options.dataset.empty()) throw Error("adapt: expected --dataset (the test footage)");
+  const std::string run_path = options.run + "/run.json";
+  const nlohmann::json run = ReadJsonFile(run_path);
+  if (run.value("net", "") != "posenet") throw Error(run_path + ": expected a posenet run");
+  const nlohmann::json& o = run.at("options");
+  PoseNetTrainingOptions train;
+  train.dataset = options.dataset;
+  train.out = options.out;
+  train.cameras = options.input_camera.empty() ? Sequence::Open(options.dataset).info().cameras[0]
+                                               : options.input_camera;
+  train.frames = options.frames;
+  train.backbone = o.at("backbone");
+  train.width = o.at("width");
+  train.input = o.at("input");
+  train.crop_margin = o.at("crop_margin");
+  train.augment = o.at("augment");
+  if (o.contains("crop_jitter")) {
+    train.crop_scale_jitter = o.at("crop_jitter").at(0);
+    train.crop_shift_jitter = o.at("crop_jitter").at(1);
+  }
+  train.iterations = options.iterations;
+  train.batch = options.batch;
+  train.lr = options.lr;
+  train.lr_schedule = "cosine";
+  train.landmark_schedule = "0,0,0";
+  train.mean_pose_frames = 0;  // the head comes with the weights
+  train.init_run = options.run;
+  train.seed = options.seed;
+  train.threads = options.threads;
+  train.checkpoint_every = options.checkpoint_every;
+  train.device = options.device;
+  train.stop_after = options.stop_after;
+  train.use_masks = options.use_masks;
+  return TrainPoseNet(train, progress);
+}
+
+}  // namespace deepcap
