@@ -22,22 +22,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class OverlayTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    if (!fs::exists(testing::DdcPath("ddc.character"))) return;
-    dir_ = new std::string(testing::TempDir("overlay"));
-    testing::SynthesizeSmallDdcSequence(*dir_, 3);
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  void SetUp() override { DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character")); }
-  static std::string Sequence() { return *dir_ + "/seq"; }
-  static std::string* dir_;
-};
-std::string* OverlayTest::dir_ = nullptr;
+// The small DDC sequence (3 cameras), synthesised on first use; its folder holds the outputs.
+const std::string& Dir() {
+  static const std::string dir = [] {
+    const std::string d = testing::TempDir("overlay");
+    testing::SynthesizeSmallDdcSequence(d, 3);
+    return d;
+  }();
+  return dir;
+}
+std::string SequenceDir() { return Dir() + "/seq"; }
 
 // Where the overlay must differ from the image (inside the true mask, eroded) and must not
 // (outside it, dilated).
@@ -57,8 +51,9 @@ void ExpectTintedExactlyOnThePerson(const cv::Mat& overlay, const cv::Mat& image
   EXPECT_GT(cv::countNonZero(difference & inside), 0.95 * cv::countNonZero(inside));
 }
 
-TEST_F(OverlayTest, MeshTintsThePersonAndLeavesTheBackground) {
-  const deepcap::Sequence sequence = deepcap::Sequence::Open(Sequence());
+TEST(Overlay, MeshTintsThePersonAndLeavesTheBackground) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const deepcap::Sequence sequence = deepcap::Sequence::Open(SequenceDir());
   const Character character = LoadCharacter(sequence.CharacterPath());
   const MeshSequence truth = sequence.ReadGroundTruthMeshes();
   MeshOverlay overlay;
@@ -75,28 +70,29 @@ TEST_F(OverlayTest, MeshTintsThePersonAndLeavesTheBackground) {
   EXPECT_EQ(side.size(), cv::Size(50 + 150, 100));
 }
 
-TEST_F(OverlayTest, RenderWritesPngFramesAndAVideo) {
-  const deepcap::Sequence sequence = deepcap::Sequence::Open(Sequence());
+TEST(Overlay, RenderWritesPngFramesAndAVideo) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const deepcap::Sequence sequence = deepcap::Sequence::Open(SequenceDir());
   const Camera& camera = sequence.rig().cameras[1];
   ResultVideoOptions options;
-  options.dataset = Sequence();
-  options.prediction = Sequence() + "/gt";
+  options.dataset = SequenceDir();
+  options.prediction = SequenceDir() + "/gt";
   options.camera = camera.name;
   options.height = camera.height;  // panels at their own scale
-  options.out = *dir_ + "/frames";
+  options.out = Dir() + "/frames";
   std::ostringstream progress;
   const ResultVideoSummary png = RenderResultVideo(options, progress);
   EXPECT_EQ(png.frames, 4);
   EXPECT_FALSE(png.video);
   EXPECT_FALSE(png.side_camera.empty());
   EXPECT_NE(png.side_camera, camera.name);
-  const cv::Mat frame = cv::imread(*dir_ + "/frames/000041.png");
+  const cv::Mat frame = cv::imread(Dir() + "/frames/000041.png");
   ASSERT_EQ(frame.rows, camera.height);
   ASSERT_EQ(frame.cols, 2 * camera.width);  // the test rig's cameras share one size
   ExpectTintedExactlyOnThePerson(frame(cv::Rect(0, 0, camera.width, camera.height)),
                                  sequence.ReadImage(1, 41), sequence.ReadMask(1, 41));
 
-  options.out = *dir_ + "/result.mp4";
+  options.out = Dir() + "/result.mp4";
   options.side_camera = "none";
   options.frames = "1:3";
   const ResultVideoSummary video = RenderResultVideo(options, progress);
@@ -110,14 +106,14 @@ TEST_F(OverlayTest, RenderWritesPngFramesAndAVideo) {
     ASSERT_TRUE(in.read(first));
     EXPECT_EQ(first.rows, camera.height + camera.height % 2);
   } else {  // no codec here: PNGs in the folder named like the video
-    EXPECT_TRUE(fs::exists(*dir_ + "/result/000042.png"));
+    EXPECT_TRUE(fs::exists(Dir() + "/result/000042.png"));
   }
-  for (const auto& entry : fs::directory_iterator(*dir_))  // no temporary left behind
+  for (const auto& entry : fs::directory_iterator(Dir()))  // no temporary left behind
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
 
-  options.prediction = *dir_;  // no meshes.meshes
+  options.prediction = Dir();  // no meshes.meshes
   EXPECT_THROW(RenderResultVideo(options, progress), Error);
-  options.prediction = Sequence() + "/gt";
+  options.prediction = SequenceDir() + "/gt";
   options.camera = "nope";
   EXPECT_THROW(RenderResultVideo(options, progress), Error);
 }
