@@ -31,6 +31,9 @@ mkdir -p "$out/skinned"
   --landmarks_out="$out/skinned/landmarks3d.json" --meshes_out="$out/skinned/meshes.meshes" > /dev/null
 "$bin" eval --dataset="$seq" --compare="$out/mvbl,$out/skinned" --labels=MVBL,true-pose-skinned \
   --pose_every=1 --surface_every=5
+echo "== deepcap render: the MVBL mesh over cam00 beside the camera at right angles =="
+"$bin" render --dataset="$seq" --prediction="$out/mvbl" --camera=cam00 --height=360 \
+  --out="$out/mvbl.mp4"
 
 ddc=../shared/data/ddc
 if [ -f "$ddc/ddc.character" ]; then
