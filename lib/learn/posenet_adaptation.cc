@@ -1,5 +1,7 @@
 #include "learn/posenet_adaptation.h"
 
+#include <filesystem>
+
 #include "core/error.h"
 #include "io/json_util.h"
 #include "io/sequence.h"
@@ -14,11 +16,18 @@ bool AdaptPoseNet(const PoseNetAdaptationOptions& options, std::ostream& progres
   const nlohmann::json run = ReadJsonFile(run_path);
   if (run.value("net", "") != "posenet") throw Error(run_path + ": expected a posenet run");
   const nlohmann::json& o = run.at("options");
+  // A network is person-specific: the footage must show the character the run was trained for.
+  const Sequence footage = Sequence::Open(options.dataset);
+  namespace fs = std::filesystem;
+  if (fs::weakly_canonical(run.value("character", "")) !=
+      fs::weakly_canonical(footage.CharacterPath()))
+    throw Error(options.dataset + ": its character " + footage.CharacterPath() +
+                " is not the one " + run_path + " was trained for (" + run.value("character", "") +
+                ")");
   PoseNetTrainingOptions train;
   train.dataset = options.dataset;
   train.out = options.out;
-  train.cameras = options.input_camera.empty() ? Sequence::Open(options.dataset).info().cameras[0]
-                                               : options.input_camera;
+  train.cameras = options.input_camera.empty() ? footage.info().cameras[0] : options.input_camera;
   train.frames = options.frames;
   train.backbone = o.at("backbone");
   train.width = o.at("width");

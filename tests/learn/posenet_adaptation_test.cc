@@ -80,6 +80,17 @@ TEST(PoseNetAdaptation, StartsFromTheRunAndSeesOnlyTheInputCamera) {
   adapt.out = dir + "/bad";
   adapt.input_camera = "cam09";
   EXPECT_THROW(AdaptPoseNet(adapt, progress), Error);
+  // Footage of another character is refused.
+  nlohmann::json record = ReadJsonFile(train.out + "/run.json");
+  record["character"] = "/elsewhere/other.character";
+  WriteJsonFile(train.out + "/run.json", record);
+  adapt.input_camera = "cam02";
+  try {
+    AdaptPoseNet(adapt, progress);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("other.character"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
