@@ -14,7 +14,7 @@
 #include "learn/posenet.h"
 #include "learn/posenet_inference.h"
 #include "learn/posenet_training.h"
-#include "small_ddc_recipe.h"
+#include "tiny_posenet_run.h"
 
 namespace deepcap {
 namespace {
@@ -36,15 +36,8 @@ TEST(PoseNetAdaptation, StartsFromTheRunAndSeesOnlyTheInputCamera) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("posenet_adaptation");
-  PoseNetTrainingOptions train;
-  train.dataset = testing::SynthesizeSmallDdcSequence(dir, 3, 2.0);
-  train.out = dir + "/trained";
-  train.width = 4;
-  train.input = 32;
-  train.batch = 4;
-  train.iterations = 4;
+  PoseNetTrainingOptions train = testing::TinyPoseNetRun(dir, "trained", 4);
   train.landmark_schedule = "0,1,2";
-  train.threads = 2;
   std::ostringstream progress;
   ASSERT_TRUE(TrainPoseNet(train, progress));
   const int outputs =

@@ -16,7 +16,7 @@
 #include "io/points_json.h"
 #include "io/sequence.h"
 #include "io/skeletool_meshes.h"
-#include "small_ddc_recipe.h"
+#include "tiny_posenet_run.h"
 
 namespace deepcap {
 namespace {
@@ -32,18 +32,11 @@ TEST(PoseNetTraining, ResumedRunContinuesExactlyAndWritesItsFiles) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("posenet_training");
-  PoseNetTrainingOptions options;
-  options.dataset = testing::SynthesizeSmallDdcSequence(dir, 3, 2.0);
-  options.width = 4;
-  options.input = 32;
-  options.batch = 4;
-  options.iterations = 6;
+  PoseNetTrainingOptions options = testing::TinyPoseNetRun(dir, "whole", 6);
   options.checkpoint_every = 2;
   options.landmark_schedule = "0,2,4";
-  options.threads = 2;
   options.seed = 5;
   std::ostringstream progress;
-  options.out = dir + "/whole";
   ASSERT_TRUE(TrainPoseNet(options, progress));
   for (const char* file : {"run.json", "log.csv", "loss.png", "checkpoint.pt", "posenet.pt",
                            "crops.bin", "crops.json"})
