@@ -1,14 +1,17 @@
-// deepcap adapt --run=RUN_P --dataset=SEQ --input_camera=NAME [--iterations=400] [--lr=2e-5]
-//   [--batch=32] [--frames=a:b[:step]] [--seed=S] [--threads=N] --out=RUN_A
+// deepcap adapt --run=RUN_P [--defnet=RUN_D] --dataset=SEQ --input_camera=NAME [--iterations=400]
+//   [--lr=2e-5] [--batch=32] [--frames=a:b[:step]] [--seed=S] [--threads=N] --out=RUN_A
 // In-the-wild domain adaptation (lib/learn/posenet_adaptation.h): PoseNet fine-tuned on the
 // monocular test footage with the single-view keypoint and limit losses; RUN_A is a PoseNet run
-// that `deepcap infer --run=RUN_A` uses. Progress, checkpoints and exact resume as `train`.
+// that `deepcap infer --run=RUN_A` uses; with --defnet, DefNet too (L_sil, L_kpg, L_arap in the
+// input view), into RUN_A/defnet. Progress, checkpoints and exact resume as `train`.
 #include <iostream>
 
 #include "apps/commands.h"
 #include "learn/posenet_adaptation.h"
 
-DEFINE_string(defnet, "", "a DefNet run to adapt with PoseNet (not available yet)");
+DEFINE_string(defnet, "",
+              "adapt: a DefNet run to adapt after PoseNet (into OUT/defnet; needs the footage's "
+              "masks); infer: a DefNet run whose deformation the meshes get");
 DECLARE_string(run);
 DECLARE_bool(use_masks);
 DECLARE_string(dataset);
@@ -32,8 +35,6 @@ bool IsDefault(const char* flag) { return gflags::GetCommandLineFlagInfoOrDie(fl
 }  // namespace
 
 int RunAdapt() {
-  if (!FLAGS_defnet.empty())
-    throw Error("--defnet: DefNet is not available yet; adapt PoseNet alone (leave --defnet out)");
   if (FLAGS_out.empty()) throw Error("--out: expected a folder for the adapted run");
   PoseNetAdaptationOptions options;
   options.run = FLAGS_run;
@@ -41,6 +42,7 @@ int RunAdapt() {
   options.input_camera = FLAGS_input_camera;
   options.frames = FLAGS_frames;
   options.out = FLAGS_out;
+  options.defnet = FLAGS_defnet;
   // train's flags with adapt's own defaults unless given.
   if (!IsDefault("iterations")) options.iterations = FLAGS_iterations;
   if (!IsDefault("lr")) options.lr = FLAGS_lr;
@@ -57,6 +59,8 @@ int RunAdapt() {
   }
   std::printf("adapt: %d iterations, adapted PoseNet in %s/posenet.pt\n", options.iterations,
               options.out.c_str());
+  if (!options.defnet.empty())
+    std::printf("adapt: adapted DefNet in %s/defnet/defnet.pt\n", options.out.c_str());
   return 0;
 }
 

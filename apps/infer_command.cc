@@ -1,7 +1,10 @@
-// deepcap infer --run=RUN --dataset=SEQ [--input_camera=NAME] [--frames=a:b[:step]] --out=PRED
+// deepcap infer --run=RUN [--defnet=RUN_D] --dataset=SEQ [--input_camera=NAME]
+// [--frames=a:b[:step]]
+//   --out=PRED
 //   [--smooth=N] [--smooth_filter=gaussian|one_euro] [--smooth_online] [--one_euro=F,B,D]
 // Monocular capture with a trained PoseNet (lib/learn/posenet_inference.h): writes
-// landmarks3d.json, meshes.meshes, motion.motion and report.json, which `deepcap eval` reads.
+// landmarks3d.json, meshes.meshes, motion.motion and report.json, which `deepcap eval` reads; with
+// a DefNet run the meshes are deformed and deformation.json holds A, T.
 #include <iostream>
 #include <stdexcept>
 
@@ -28,6 +31,7 @@ DECLARE_string(frames);
 DECLARE_string(out);
 DECLARE_int32(threads);
 DECLARE_string(device);
+DECLARE_string(defnet);
 
 namespace deepcap {
 
@@ -41,6 +45,7 @@ int RunInfer() {
   options.threads = FLAGS_threads;
   options.device = FLAGS_device;
   options.use_masks = FLAGS_use_masks;
+  options.defnet = FLAGS_defnet;
   if (FLAGS_smooth < 0) throw Error("--smooth: expected 0 (off) or a frame count");
   options.smooth = FLAGS_smooth > 0;
   options.smoothing.filter = ParseSmoothingFilter(FLAGS_smooth_filter);

@@ -1,22 +1,35 @@
 // deepcap train --net=posenet --dataset=SEQ --out=RUN [--backbone=resnet18|resnet34|resnet50]
 //   [--input=128] [--iterations=N] [--batch=B] [--lr=X] [--cameras=LIST] [--frames=a:b[:step]]
 //   [--init=FILE] [--seed=S] [--threads=N] [--checkpoint_every=N] [--device=cpu]
-// Trains PoseNet with weak multi-view supervision (lib/learn/posenet_training.h): progress with
-// ETA and the loss per term; RUN/run.json, log.csv, loss.png, checkpoints; started again with the
-// same flags, a killed run resumes exactly.
+// deepcap train --net=defnet --posenet=RUN_P --dataset=SEQ --out=RUN_D [--graph=GRAPH]
+//   [--silhouette_scale=0.25] [--silhouette_cameras=N] [the options above but backbone and input]
+// Trains PoseNet (lib/learn/posenet_training.h) or, with PoseNet frozen, DefNet
+// (lib/learn/defnet_training.h) with weak multi-view supervision: progress with ETA and the loss
+// per term; RUN/run.json, log.csv, loss.png, checkpoints; started again with the same flags, a
+// killed run resumes exactly.
 #include <iostream>
 #include <stdexcept>
 
 #include "apps/commands.h"
 #include "core/string_list.h"
+#include "learn/defnet_training.h"
 #include "learn/posenet_training.h"
 
-DEFINE_string(net, "posenet", "the network to train: posenet");
+DEFINE_string(net, "posenet", "the network to train: posenet, or defnet (with --posenet)");
+DEFINE_string(posenet, "", "defnet: the trained PoseNet run (frozen) whose poses DefNet deforms");
+DEFINE_int32(graph_nodes, deepcap::DefNetTrainingOptions().graph_nodes,
+             "defnet without --graph: nodes of the embedded graph built from the template");
+DEFINE_double(silhouette_scale, deepcap::DefNetTrainingOptions().silhouette_scale,
+              "defnet: resolution of the masks the silhouette term sees (0.25: a quarter)");
+DEFINE_int32(silhouette_cameras, 0,
+             "defnet: per sample, the silhouettes of a seeded random subset of this many cameras "
+             "(0: all)");
+DEFINE_bool(init_from_posenet, true, "defnet: start DefNet's backbone from PoseNet's weights");
 DEFINE_string(backbone, "resnet18", "resnet18, resnet34 or resnet50");
 DEFINE_int32(width, 64, "the backbone's first channel count (64: the standard networks)");
 DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the paper's)");
-DEFINE_int32(iterations, deepcap::PoseNetTrainingOptions().iterations, "training iterations");
-DEFINE_int32(batch, 32, "samples per iteration");
+DEFINE_int32(iterations, 0, "training iterations (0: 4000 for posenet, 1500 for defnet)");
+DEFINE_int32(batch, 0, "samples per iteration (0: 32 for posenet, 16 for defnet)");
 DEFINE_double(lr, 1e-4, "Adam's learning rate");
 DEFINE_string(lr_schedule, "cosine", "constant, or cosine (down to 1% of --lr over the run)");
 DEFINE_string(landmark_schedule, "0,300,600",
@@ -40,13 +53,71 @@ DECLARE_string(frames);
 DECLARE_int64(seed);
 DECLARE_int32(threads);
 DECLARE_bool(use_masks);
+DECLARE_string(graph);
+DECLARE_double(silhouette_weight);
+DECLARE_double(keypoint_graph_weight);
+DECLARE_double(arap_weight);
 
 namespace deepcap {
 
+namespace {
+
+void ParseCropJitter(double* zoom, double* shift) {
+  const std::vector<std::string> jitter = SplitList(FLAGS_crop_jitter);
+  try {
+    if (jitter.size() != 2) throw std::invalid_argument("two values");
+    *zoom = std::stod(jitter[0]);
+    *shift = std::stod(jitter[1]);
+  } catch (const std::exception&) {
+    throw Error("--crop_jitter: expected ZOOM,SHIFT (e.g. 0.1,0.05), found '" + FLAGS_crop_jitter +
+                "'");
+  }
+}
+
+int RunTrainDefNet() {
+  DefNetTrainingOptions options;
+  options.posenet = FLAGS_posenet;
+  options.dataset = FLAGS_dataset;
+  options.out = FLAGS_out;
+  options.cameras = FLAGS_cameras;
+  options.frames = FLAGS_frames;
+  options.graph = FLAGS_graph;
+  options.graph_nodes = FLAGS_graph_nodes;
+  if (FLAGS_iterations != 0) options.iterations = FLAGS_iterations;
+  if (FLAGS_batch != 0) options.batch = FLAGS_batch;
+  options.lr = FLAGS_lr;
+  options.lr_schedule = FLAGS_lr_schedule;
+  options.augment = FLAGS_augment;
+  options.use_masks = FLAGS_use_masks;
+  ParseCropJitter(&options.crop_scale_jitter, &options.crop_shift_jitter);
+  options.silhouette_scale = FLAGS_silhouette_scale;
+  options.silhouette_cameras = FLAGS_silhouette_cameras;
+  options.silhouette_weight = FLAGS_silhouette_weight;
+  options.keypoint_graph_weight = FLAGS_keypoint_graph_weight;
+  options.arap_weight = FLAGS_arap_weight;
+  options.init_from_posenet = FLAGS_init_from_posenet;
+  options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
+  options.threads = FLAGS_threads;
+  options.checkpoint_every = FLAGS_checkpoint_every;
+  options.device = FLAGS_device;
+  options.stop_after = FLAGS_stop_after;
+  if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
+  if (!TrainDefNet(options, std::cerr)) {
+    std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);
+    return 0;
+  }
+  std::printf("train: %d iterations, model in %s/defnet.pt\n", options.iterations,
+              options.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
 int RunTrain() {
+  if (FLAGS_net == "defnet") return RunTrainDefNet();
   if (FLAGS_net != "posenet")
-    throw Error("--net: expected posenet (defnet comes with the deformation network), found '" +
-                FLAGS_net + "'");
+    throw Error("--net: expected posenet or defnet, found '" + FLAGS_net + "'");
+  if (!FLAGS_posenet.empty()) throw Error("--posenet: only for --net=defnet");
   PoseNetTrainingOptions options;
   options.dataset = FLAGS_dataset;
   options.out = FLAGS_out;
@@ -55,22 +126,14 @@ int RunTrain() {
   options.backbone = FLAGS_backbone;
   options.width = FLAGS_width;
   options.input = FLAGS_input;
-  options.iterations = FLAGS_iterations;
-  options.batch = FLAGS_batch;
+  if (FLAGS_iterations != 0) options.iterations = FLAGS_iterations;
+  if (FLAGS_batch != 0) options.batch = FLAGS_batch;
   options.lr = FLAGS_lr;
   options.lr_schedule = FLAGS_lr_schedule;
   options.landmark_schedule = FLAGS_landmark_schedule;
   options.augment = FLAGS_augment;
   options.use_masks = FLAGS_use_masks;
-  const std::vector<std::string> jitter = SplitList(FLAGS_crop_jitter);
-  try {
-    if (jitter.size() != 2) throw std::invalid_argument("two values");
-    options.crop_scale_jitter = std::stod(jitter[0]);
-    options.crop_shift_jitter = std::stod(jitter[1]);
-  } catch (const std::exception&) {
-    throw Error("--crop_jitter: expected ZOOM,SHIFT (e.g. 0.1,0.05), found '" + FLAGS_crop_jitter +
-                "'");
-  }
+  ParseCropJitter(&options.crop_scale_jitter, &options.crop_shift_jitter);
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
   options.threads = FLAGS_threads;
   options.checkpoint_every = FLAGS_checkpoint_every;

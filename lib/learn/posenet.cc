@@ -3,9 +3,9 @@
 #include <torch/nn/init.h>
 #include <torch/torch.h>
 
-#include <filesystem>
-
 #include "core/error.h"
+#include "io/json_util.h"
+#include "learn/training_checkpoint.h"
 
 namespace deepcap {
 
@@ -33,20 +33,26 @@ PoseNetImpl::PoseNetImpl(ResNetDepth depth, int width, const std::vector<double>
 torch::Tensor PoseNetImpl::forward(torch::Tensor images) { return head_(backbone_(images)); }
 
 int LoadPoseNetRunWeights(const std::string& run_dir, PoseNet& net) {
-  const std::string final_model = run_dir + "/posenet.pt", checkpoint = run_dir + "/checkpoint.pt";
-  if (std::filesystem::exists(final_model)) {
-    torch::load(net, final_model);
-    return -1;
-  }
-  if (!std::filesystem::exists(checkpoint))
-    throw Error(run_dir + ": expected posenet.pt or checkpoint.pt (a trained PoseNet run)");
-  torch::serialize::InputArchive archive, model;
-  archive.load_from(checkpoint);
-  archive.read("model", model);
-  net->load(model);
-  c10::IValue iteration;
-  archive.read("iteration", iteration);
-  return static_cast<int>(iteration.toInt());
+  return LoadRunWeights(run_dir, "posenet.pt", *net);
+}
+
+PoseNetRun OpenPoseNetRun(const std::string& run_dir, const Skeleton& skeleton) {
+  const std::string path = run_dir + "/run.json";
+  const nlohmann::json run = ReadJsonFile(path);
+  if (run.value("net", "") != "posenet") throw Error(path + ": expected a posenet run");
+  const nlohmann::json& o = run.at("options");
+  PoseNetRun opened;
+  opened.regressed = RegressedDofs(skeleton);
+  if (run.at("regressed_dofs").get<std::vector<int>>() != opened.regressed)
+    throw Error(path + ": trained for another character");
+  opened.input = o.at("input");
+  opened.crop_margin = o.at("crop_margin");
+  opened.net = PoseNet(ParseResNetDepth(o.at("backbone")), o.at("width"),
+                       std::vector<double>(opened.regressed.size(), 0.0));
+  // A run still in training has no posenet.pt yet: its last checkpoint's model serves.
+  opened.checkpoint_iteration = LoadPoseNetRunWeights(run_dir, opened.net);
+  opened.net->eval();
+  return opened;
 }
 
 }  // namespace deepcap

@@ -44,4 +44,16 @@ TORCH_MODULE(PoseNet);
 // checkpoint's iteration, or -1 for the final model; throws Error naming the run without either.
 int LoadPoseNetRunWeights(const std::string& run_dir, PoseNet& net);
 
+// A trained PoseNet run opened for inference: RUN/run.json checked against `character` (Error
+// naming the file when it is not a PoseNet run or was trained for another character), the
+// network built as it was trained and its weights loaded, in eval mode on the CPU.
+struct PoseNetRun {
+  PoseNet net{nullptr};
+  std::vector<int> regressed;  // RegressedDofs(character.skeleton)
+  int input = 0;               // crop size, px
+  double crop_margin = 0;
+  int checkpoint_iteration = -1;  // LoadPoseNetRunWeights' result
+};
+PoseNetRun OpenPoseNetRun(const std::string& run_dir, const Skeleton& skeleton);
+
 }  // namespace deepcap

@@ -5,9 +5,49 @@
 #include "core/error.h"
 #include "io/json_util.h"
 #include "io/sequence.h"
+#include "learn/defnet_training.h"
 #include "learn/posenet_training.h"
 
 namespace deepcap {
+
+namespace {
+
+bool AdaptDefNet(const PoseNetAdaptationOptions& options, const std::string& input_camera,
+                 std::ostream& progress) {
+  const std::string run_path = options.defnet + "/run.json";
+  const nlohmann::json run = ReadJsonFile(run_path);
+  if (run.value("net", "") != "defnet") throw Error(run_path + ": expected a defnet run");
+  const nlohmann::json& o = run.at("options");
+  DefNetTrainingOptions train;
+  train.posenet = options.out;  // the adapted PoseNet
+  train.dataset = options.dataset;
+  train.out = options.out + "/defnet";
+  train.cameras = input_camera;
+  train.frames = options.frames;
+  train.graph = options.defnet + "/graph.json";
+  train.iterations = options.iterations;
+  train.batch = options.batch;
+  train.lr = options.lr;
+  train.augment = o.at("augment");
+  train.crop_scale_jitter = o.at("crop_jitter").at(0);
+  train.crop_shift_jitter = o.at("crop_jitter").at(1);
+  train.use_masks = options.use_masks;
+  train.silhouette_scale = o.at("silhouette_scale");
+  train.silhouette_weight = o.at("weights").at(0);
+  train.keypoint_graph_weight = o.at("weights").at(1);
+  train.arap_weight = o.at("weights").at(2);
+  train.init_from_posenet = false;
+  train.init_run = options.defnet;
+  train.seed = options.seed;
+  train.threads = options.threads;
+  train.checkpoint_every = options.checkpoint_every;
+  train.device = options.device;
+  train.stop_after = options.stop_after;
+  progress << "adapt: DefNet from " << options.defnet << " into " << train.out << "\n";
+  return TrainDefNet(train, progress);
+}
+
+}  // namespace
 
 bool AdaptPoseNet(const PoseNetAdaptationOptions& options, std::ostream& progress) {
   if (options.run.empty()) throw Error("adapt: expected --run (a trained PoseNet run)");
@@ -51,7 +91,9 @@ bool AdaptPoseNet(const PoseNetAdaptationOptions& options, std::ostream& progres
   train.device = options.device;
   train.stop_after = options.stop_after;
   train.use_masks = options.use_masks;
-  return TrainPoseNet(train, progress);
+  if (!TrainPoseNet(train, progress)) return false;
+  if (options.defnet.empty()) return true;
+  return AdaptDefNet(options, train.cameras, progress);
 }
 
 }  // namespace deepcap

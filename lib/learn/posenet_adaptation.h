@@ -5,6 +5,11 @@
 // uses as any other; run.json records the run it started from (options.init_run).
 // The network keeps the original run's backbone, width, input size, crop margin and
 // augmentation; all landmarks count from the first iteration (the network is trained already).
+// With a DefNet run (options.defnet), DefNet is adapted next, under the adapted PoseNet's poses,
+// with the single-view losses of its kind: L_sil over the input camera's masks (the footage
+// needs them: a segmentation of the test images) and L_kpg over its detections, with L_arap; the
+// result is the DefNet run RUN_A/defnet (learn/defnet_training.h) that `deepcap infer --run=RUN_A
+// --defnet=RUN_A/defnet` uses.
 // This header keeps torch out of its includes.
 #pragma once
 
@@ -20,6 +25,7 @@ struct PoseNetAdaptationOptions {
   std::string input_camera;  // its one camera; empty: the first
   std::string frames;        // a selection over the sequence's frames; empty: all
   std::string out;           // RUN_A
+  std::string defnet;        // RUN_D to adapt too (into RUN_A/defnet); empty: PoseNet alone
   int iterations = 400;
   int batch = 32;
   double lr = 2e-5;  // Adam, cosine decay: a fine-tuning rate

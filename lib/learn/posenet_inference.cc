@@ -14,12 +14,14 @@
 #include "core/heap_reuse.h"
 #include "core/stopwatch.h"
 #include "io/character_io.h"
+#include "io/deformation_io.h"
 #include "io/json_util.h"
 #include "io/points_json.h"
 #include "io/sequence.h"
 #include "io/skeletool_meshes.h"
 #include "io/skeletool_motion.h"
 #include "layers/temporal_smoothing.h"
+#include "learn/defnet_predictor.h"
 #include "learn/posenet_predictor.h"
 #include "losses/observations.h"
 
@@ -47,6 +49,18 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
   if (predictor.checkpoint_iteration() >= 0)
     progress << "infer: " << options.run << " has no posenet.pt yet; using its checkpoint at "
              << "iteration " << predictor.checkpoint_iteration() << "\n";
+  std::unique_ptr<DefNetPredictor> defnet;
+  if (!options.defnet.empty()) {
+    defnet = std::make_unique<DefNetPredictor>(character, options.defnet, options.device);
+    if (defnet->input() != predictor.input() || defnet->crop_margin() != predictor.crop_margin())
+      throw Error(options.defnet + "/run.json: DefNet takes other crops than " + options.run +
+                  "'s PoseNet (size and margin must match)");
+    if (defnet->checkpoint_iteration() >= 0)
+      progress << "infer: " << options.defnet << " has no defnet.pt yet; using its checkpoint at "
+               << "iteration " << defnet->checkpoint_iteration() << "\n";
+  }
+  DeformationSequence deformation;
+  if (defnet) deformation.num_nodes = defnet->graph().NumNodes();
   const Camera& cam = sequence.rig().cameras[camera];
   const RigidTransformd world_from_model = ModelFrameOfCamera(cam);
 
@@ -74,6 +88,15 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
       skipped.push_back(frame);
       continue;
     }
+    double defnet_ms = 0;
+    if (defnet) {
+      std::vector<double> node_euler, node_translation;
+      defnet_ms = defnet->Deform(&pose, &node_euler, &node_translation);
+      NodeDeformation& d = deformation.frames[frame];
+      d.euler = Eigen::Map<const Eigen::VectorXd>(node_euler.data(), node_euler.size());
+      d.translation =
+          Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
+    }
     NamedPoints& named = landmarks_out[frame];
     for (int m = 0; m < character.landmarks.Size(); ++m)
       named.emplace_back(character.landmarks.landmarks[m].name, pose.landmarks_in_world[m]);
@@ -87,6 +110,7 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
                                         {"network_ms", pose.network_ms},
                                         {"alignment_skinning_ms", pose.alignment_skinning_ms},
                                         {"translation", {t.x(), t.y(), t.z()}}};
+    if (defnet) per_frame[std::to_string(frame)]["defnet_ms"] = defnet_ms;
     if ((f + 1) % 20 == 0 || f + 1 == frames.size())
       progress << "infer: " << f + 1 << "/" << frames.size() << " frames\n";
   }
@@ -102,11 +126,13 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
   WriteFramePoints(options.out + "/landmarks3d.json", landmarks_out);
   WriteSkeletoolMeshes(options.out + "/meshes.meshes", meshes);
   WriteSkeletoolMotion(options.out + "/motion.motion", motion);
+  if (defnet) WriteDeformation(options.out + "/deformation.json", deformation);
   WriteJsonFile(
       options.out + "/report.json",
       {{"format", "deepcap infer v1"},
        {"run", options.run},
        {"checkpoint_iteration", predictor.checkpoint_iteration()},
+       {"defnet", options.defnet.empty() ? nlohmann::json() : nlohmann::json(options.defnet)},
        {"dataset", options.dataset},
        {"input_camera", cam.name},
        {"world_from_model_rotation",

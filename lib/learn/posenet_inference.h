@@ -8,6 +8,9 @@
 //                     (world = W model + t with W = ModelFrameOfCamera; W and each frame's t
 //                     are in report.json)
 //   report.json       per frame: milliseconds for crop, network and alignment + skinning
+// With a DefNet run (options.defnet), DefNet regresses the graph's A, T from the same crop and
+// meshes.meshes holds the deformed template (Eq. 10); deformation.json (io/deformation_io.h)
+// holds A, T per frame and the report DefNet's milliseconds (network and deformation layer).
 // With smoothing on, landmarks3d.json and meshes.meshes are filtered over time
 // (layers/temporal_smoothing.h; recorded in report.json) and motion.motion stays per frame.
 // Frames without usable detections in the input camera are skipped and listed in the report.
@@ -27,6 +30,7 @@ struct PoseNetInferenceOptions {
   std::string input_camera;  // its name; empty: the first camera
   std::string frames;        // a selection over the sequence's frames; empty: all
   std::string out;           // PRED
+  std::string defnet;        // a `deepcap train --net=defnet` run; empty: PoseNet alone
   int threads = 0;           // 0: all cores
   std::string device = "cpu";
   bool use_masks = true;  // remove the crop's background with the sequence's masks, if any

@@ -23,6 +23,7 @@ struct MonocularPose {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, mm
   std::vector<Eigen::Vector3d> landmarks_in_world;
   std::vector<Eigen::Vector3d> vertices_in_world;
+  cv::Mat crop;  // the network's input (input x input BGR), for DefNet
   double crop_ms = 0, network_ms = 0, alignment_skinning_ms = 0;
 };
 
@@ -37,6 +38,8 @@ class PoseNetPredictor {
 
   // The checkpoint's iteration when the model came from one; -1 for the final model.
   int checkpoint_iteration() const { return checkpoint_iteration_; }
+  int input() const { return input_; }
+  double crop_margin() const { return margin_; }
 
   // False when no detection of `detections` (per landmark, x px, y px, confidence) is usable.
   bool Predict(const Camera& camera, const cv::Mat& image, const cv::Mat& mask,

@@ -25,11 +25,11 @@
 #include "learn/energy_bridge.h"
 #include "learn/landmark_schedule.h"
 #include "learn/learning_rate.h"
-#include "learn/loss_plot.h"
 #include "learn/mean_training_pose.h"
 #include "learn/posenet.h"
 #include "learn/posenet_input.h"
 #include "learn/pretrained_weights.h"
+#include "learn/training_checkpoint.h"
 #include "solve/frame_observations_io.h"
 
 namespace deepcap {
@@ -61,12 +61,6 @@ nlohmann::json OptionsToJson(const PoseNetTrainingOptions& o) {
   if (!o.init_run.empty()) j["init_run"] = o.init_run;
   if (!o.use_masks) j["use_masks"] = false;
   return j;
-}
-
-std::string RngState(const std::mt19937_64& rng) {
-  std::ostringstream out;
-  out << rng;
-  return out.str();
 }
 
 }  // namespace
@@ -173,45 +167,15 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   // Resume from the last checkpoint.
   int start = 0;
   if (!fresh) {
-    torch::serialize::InputArchive archive;
-    archive.load_from(checkpoint);
-    torch::serialize::InputArchive model, state;
-    archive.read("model", model);
-    archive.read("optimiser", state);
-    net->load(model);
-    optimiser.load(state);
-    c10::IValue iteration, random;
-    archive.read("iteration", iteration);
-    archive.read("rng", random);
-    start = static_cast<int>(iteration.toInt());
-    std::istringstream(random.toStringRef()) >> rng;
+    start = LoadTrainingCheckpoint(checkpoint, *net, optimiser, &rng);
     progress << "train: resuming " << options.out << " at iteration " << start << "\n";
   }
   const std::string log_path = options.out + "/log.csv";
-  std::vector<std::string> log_rows;
-  {
-    std::ifstream in(log_path);
-    for (std::string line; std::getline(in, line);)
-      if (!line.empty()) log_rows.push_back(line);
-    if (!log_rows.empty()) log_rows.erase(log_rows.begin());  // the header
-    log_rows.resize(std::min<size_t>(log_rows.size(), start));
-  }
+  std::vector<std::string> log_rows = ReadLogRows(log_path, start);
   auto save = [&](int iteration) {
-    torch::serialize::OutputArchive archive, model, state;
-    net->save(model);
-    optimiser.save(state);
-    archive.write("model", model);
-    archive.write("optimiser", state);
-    archive.write("iteration", c10::IValue(static_cast<int64_t>(iteration)));
-    archive.write("rng", c10::IValue(RngState(rng)));
-    const std::string temporary = TemporaryPathFor(checkpoint);
-    archive.save_to(temporary);
-    RenameFile(temporary, checkpoint);
-    WriteFileAtomically(log_path, [&](std::ostream& out) {
-      out << "iteration,loss_total,keypoint,limit,lr,seconds\n";
-      for (const std::string& row : log_rows) out << row << "\n";
-    });
-    WriteLossPlot(log_path, options.out + "/loss.png");
+    SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
+    WriteLogAndPlot(log_path, "iteration,loss_total,keypoint,limit,lr,seconds", log_rows,
+                    options.out + "/loss.png");
   };
 
   net->train();
@@ -277,10 +241,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     if ((iteration + 1) % options.checkpoint_every == 0 || left == 0) save(iteration + 1);
   }
   net->to(torch::kCPU);
-  const std::string final_path = options.out + "/posenet.pt";
-  const std::string temporary = TemporaryPathFor(final_path);
-  torch::save(net, temporary);
-  RenameFile(temporary, final_path);
+  SaveFinalModel(options.out + "/posenet.pt", *net);
   return true;
 }
 

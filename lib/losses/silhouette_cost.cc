@@ -121,12 +121,12 @@ bool SilhouetteCost::Evaluate(double const* const* parameters, double* residuals
     }
   };
   for (int c = 0; c < cameras; ++c) {
-    if (!state_.IsBoundary(c, vertex_)) continue;
+    const DistanceField& field = observations_.distance_fields[c];
+    if (!state_.IsBoundary(c, vertex_) || field.width() == 0) continue;
     const Camera& camera = state_.rig().cameras[c];
     const Eigen::Vector2d pixel = camera.Project<double>(v);
     const Eigen::Matrix<double, 2, 3> dpixel_dv =
         jacobians ? camera.ProjectJacobian(v) : Eigen::Matrix<double, 2, 3>::Zero();
-    const DistanceField& field = observations_.distance_fields[c];
     const double scale = sqrt_weight_ * DirectionalWeight(state_, field, c, vertex_);
     if (scale != 0.0) {
       Eigen::Vector2d gradient;

@@ -1,7 +1,9 @@
 // Non-rigid silhouette loss L_sil (Eq. 11) for one template vertex over all cameras: residual
 // for camera c is sqrt(weight * rho_ci) * D_c(pi_c(V_i)) when vertex i is in the boundary set
 // B_c at the current evaluation point, and 0 otherwise (so the problem's structure stays fixed
-// while B_c changes). D_c is the signed distance to the mask contour (px).
+// while B_c changes). D_c is the signed distance to the mask contour (px). A camera whose
+// distance field is empty (DistanceField()) has no silhouette in this frame: its residuals are 0
+// (a training sample's seeded camera subset).
 // Directional weight rho (DESIGN.md 4.3): the original flips the pull for a boundary vertex
 // inside the foreground whose 2D normal disagrees with the image's outward normal. A flipped
 // pull is not the gradient of any cost, which a trust-region solver needs, so such vertices get

@@ -1,0 +1,70 @@
+#include "learn/defnet_predictor.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/stopwatch.h"
+#include "io/graph_io.h"
+#include "io/json_util.h"
+#include "layers/posed_surface.h"
+#include "learn/defnet.h"
+#include "learn/posenet_input.h"
+#include "learn/training_checkpoint.h"
+
+namespace deepcap {
+
+struct DefNetPredictor::Network {
+  DefNet net{nullptr};
+  torch::Device device{torch::kCPU};
+};
+
+DefNetPredictor::DefNetPredictor(const Character& character, const std::string& run_dir,
+                                 const std::string& device)
+    : character_(character), network_(std::make_unique<Network>()) {
+  const std::string path = run_dir + "/run.json";
+  const nlohmann::json run = ReadJsonFile(path);
+  if (run.value("net", "") != "defnet") throw Error(path + ": expected a defnet run");
+  namespace fs = std::filesystem;
+  graph_ = ReadEmbeddedGraphFor(run_dir + "/graph.json", character);
+  if (run.at("num_nodes") != graph_.NumNodes())
+    throw Error(run_dir + "/graph.json: expected " + run.at("num_nodes").dump() + " nodes");
+  input_ = run.at("input");
+  margin_ = run.at("crop_margin");
+  network_->net = DefNet(ParseResNetDepth(run.at("backbone")), run.at("width"), graph_.NumNodes());
+  checkpoint_iteration_ = LoadRunWeights(run_dir, "defnet.pt", *network_->net);
+  network_->device = torch::Device(device);
+  network_->net->to(network_->device);
+  network_->net->eval();
+  layer_ = std::make_unique<DeformationLayer>(character, graph_);
+}
+
+DefNetPredictor::~DefNetPredictor() = default;
+
+void DefNetPredictor::Predict(const cv::Mat& crop, std::vector<double>* node_euler,
+                              std::vector<double>* node_translation) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor out =
+      network_->net->forward(CropToInput(crop).unsqueeze(0).to(network_->device))
+          .to(torch::kCPU, torch::kDouble)
+          .contiguous();
+  const double* v = out.data_ptr<double>();
+  const int n = 3 * graph_.NumNodes();
+  node_euler->assign(v, v + n);
+  node_translation->assign(v + n, v + 2 * n);
+}
+
+double DefNetPredictor::Deform(MonocularPose* pose, std::vector<double>* node_euler,
+                               std::vector<double>* node_translation) {
+  const auto start = std::chrono::steady_clock::now();
+  Predict(pose->crop, node_euler, node_translation);
+  pose->vertices_in_world = PosedSurface(character_, layer_.get(), pose->dofs,
+                                         Eigen::Vector3d::Zero(), *node_euler, *node_translation);
+  for (Eigen::Vector3d& v : pose->vertices_in_world)
+    v = pose->world_from_model * v + pose->translation;
+  return MillisecondsSince(start);
+}
+
+}  // namespace deepcap

@@ -1,0 +1,336 @@
+#include "learn/defnet_training.h"
+
+#include <ATen/Parallel.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <random>
+#include <thread>
+
+#include "core/error.h"
+#include "core/frame_selection.h"
+#include "core/heap_reuse.h"
+#include "core/stopwatch.h"
+#include "core/string_list.h"
+#include "io/character_io.h"
+#include "io/graph_io.h"
+#include "io/json_util.h"
+#include "io/sequence.h"
+#include "learn/crop.h"
+#include "learn/crop_cache.h"
+#include "learn/crop_poses.h"
+#include "learn/defnet.h"
+#include "learn/energy_bridge.h"
+#include "learn/learning_rate.h"
+#include "learn/posenet.h"
+#include "learn/posenet_input.h"
+#include "learn/silhouette_cache.h"
+#include "learn/training_checkpoint.h"
+#include "solve/frame_observations_io.h"
+
+namespace deepcap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+nlohmann::json OptionsToJson(const DefNetTrainingOptions& o) {
+  return {{"posenet", o.posenet},
+          {"dataset", o.dataset},
+          {"cameras", o.cameras},
+          {"frames", o.frames},
+          {"graph", o.graph},
+          {"graph_nodes", o.graph_nodes},
+          {"iterations", o.iterations},
+          {"batch", o.batch},
+          {"lr", o.lr},
+          {"lr_schedule", o.lr_schedule},
+          {"augment", o.augment},
+          {"use_masks", o.use_masks},
+          {"crop_jitter", {o.crop_scale_jitter, o.crop_shift_jitter}},
+          {"silhouette_scale", o.silhouette_scale},
+          {"silhouette_cameras", o.silhouette_cameras},
+          {"weights", {o.silhouette_weight, o.keypoint_graph_weight, o.arap_weight}},
+          {"init_from_posenet", o.init_from_posenet},
+          {"init_run", o.init_run},
+          {"seed", o.seed},
+          {"checkpoint_every", o.checkpoint_every}};
+}
+
+void CheckOptions(const DefNetTrainingOptions& o) {
+  if (o.posenet.empty()) throw Error("--posenet: expected a trained PoseNet run");
+  if (o.dataset.empty()) throw Error("--dataset: expected a sequence folder");
+  if (o.out.empty()) throw Error("--out: expected a run folder");
+  if (o.iterations < 1 || o.batch < 1 || !(o.lr > 0))
+    throw Error("train: expected iterations, batch >= 1 and lr > 0");
+  if (!(o.silhouette_scale > 0 && o.silhouette_scale <= 1))
+    throw Error("--silhouette_scale: expected a value in (0, 1]");
+  if (o.silhouette_cameras < 0) throw Error("--silhouette_cameras: expected 0 (all) or a count");
+  if (!(o.crop_scale_jitter >= 0 && o.crop_scale_jitter < 1 && o.crop_shift_jitter >= 0 &&
+        o.crop_shift_jitter < 1))
+    throw Error("--crop_jitter: expected a zoom and a shift range in [0, 1)");
+  if (!(o.silhouette_weight >= 0 && o.keypoint_graph_weight >= 0 && o.arap_weight >= 0))
+    throw Error("train: expected non-negative loss weights");
+  CheckLearningRateSchedule(o.lr_schedule);
+}
+
+// Links the PoseNet run's crop cache into the DefNet run when it has none: BuildCropCache then
+// loads it when it holds this run's crops, and otherwise replaces the links by renaming (the
+// PoseNet run's files are never written).
+void LinkCropCache(const std::string& posenet_run, const std::string& out) {
+  namespace fs = std::filesystem;
+  for (const char* name : {"crops.bin", "crops.json"}) {
+    const fs::path from = fs::path(posenet_run) / name, to = fs::path(out) / name;
+    if (fs::exists(to) || !fs::exists(from)) continue;
+    std::error_code error;
+    fs::create_hard_link(from, to, error);
+    if (error) return;  // another file system: the cache is built here
+  }
+}
+
+}  // namespace
+
+bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
+  CheckOptions(options);
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads);
+  KeepFreedHeapForReuse();
+  const torch::Device device(options.device);
+
+  const Sequence sequence = Sequence::Open(options.dataset, SplitList(options.cameras));
+  CharacterOptions character_options;
+  character_options.landmarks_path = sequence.LandmarksPath();
+  const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
+  const nlohmann::json posenet_record = ReadJsonFile(options.posenet + "/run.json");
+  PoseNetRun posenet = OpenPoseNetRun(options.posenet, character.skeleton);
+  const nlohmann::json& posenet_options = posenet_record.at("options");
+  std::vector<int> frames;
+  const std::vector<int>& all = sequence.info().frames;
+  for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
+    frames.push_back(all[i]);
+
+  std::filesystem::create_directories(options.out);
+  const std::string run_path = options.out + "/run.json", graph_path = options.out + "/graph.json";
+  const std::string checkpoint = options.out + "/checkpoint.pt";
+  nlohmann::json run = {{"format", "deepcap run v1"},
+                        {"net", "defnet"},
+                        {"character", sequence.CharacterPath()},
+                        {"landmarks", sequence.LandmarksPath()},
+                        {"backbone", posenet_options.at("backbone")},
+                        {"width", posenet_options.at("width")},
+                        {"input", posenet.input},
+                        {"crop_margin", posenet.crop_margin},
+                        {"translation_unit_mm", kDefNetTranslationUnitMm},
+                        {"options", OptionsToJson(options)}};
+  const bool fresh = !std::filesystem::exists(checkpoint);
+  if (std::filesystem::exists(run_path)) {
+    const nlohmann::json before = ReadJsonFile(run_path);
+    if (before.value("options", nlohmann::json()) != run["options"])
+      throw Error(run_path + ": the run was made with other options; choose another --out");
+  }
+  // The graph: the run's own copy once written, so outputs and graph always belong together.
+  EmbeddedGraph graph;
+  if (std::filesystem::exists(graph_path)) {
+    graph = ReadEmbeddedGraphFor(graph_path, character);
+  } else if (!options.graph.empty()) {
+    graph = ReadEmbeddedGraphFor(options.graph, character);
+  } else {
+    graph = BuildEmbeddedGraphFromTemplate(character.mesh, options.graph_nodes,
+                                           character.vertex_rigidity, 0,
+                                           LandmarkRestPositions(character));
+  }
+  if (!std::filesystem::exists(graph_path)) WriteEmbeddedGraph(graph_path, graph);
+  const int nodes = graph.NumNodes();
+  run["num_nodes"] = nodes;
+
+  // Data: detections, crops (PoseNet's when it has them), PoseNet's poses, small masks.
+  std::vector<FrameObservations> observations;
+  for (int frame : frames)
+    observations.push_back(ReadFrameObservations(sequence, frame, character.landmarks));
+  LinkCropCache(options.posenet, options.out);
+  const CropCache cache =
+      BuildCropCache(sequence, frames, observations, posenet.input, posenet.crop_margin,
+                     options.out, progress, options.use_masks);
+  if (cache.valid.empty()) throw Error(options.dataset + ": no training crop has detections");
+  const std::vector<CropPose> poses =
+      PoseNetCropPoses(options.posenet, character, sequence.rig(), cache, observations,
+                       options.device, options.out + "/posenet_poses.bin", progress);
+  const SilhouetteCache silhouettes(sequence, frames, options.silhouette_scale, progress);
+  const Rig& rig = silhouettes.rig();
+  const double s = options.silhouette_scale;
+  std::vector<FrameObservations> scaled(observations.size());
+  for (size_t f = 0; f < observations.size(); ++f) {
+    scaled[f].frame = observations[f].frame;
+    for (const std::vector<Eigen::Vector3d>& camera : observations[f].keypoints) {
+      std::vector<Eigen::Vector3d> k;
+      for (const Eigen::Vector3d& d : camera) k.push_back(DetectionAtScale(d, s));
+      scaled[f].keypoints.push_back(std::move(k));
+    }
+  }
+
+  torch::manual_seed(options.seed);
+  DefNet net(ParseResNetDepth(posenet_options.at("backbone")), posenet_options.at("width"), nodes);
+  if (fresh && options.init_from_posenet && options.init_run.empty()) {
+    torch::NoGradGuard no_grad;
+    const auto from = posenet.net->backbone()->named_parameters(true);
+    for (auto& p : net->backbone()->named_parameters(true)) p.value().copy_(from[p.key()]);
+    const auto from_buffers = posenet.net->backbone()->named_buffers(true);
+    for (auto& b : net->backbone()->named_buffers(true)) b.value().copy_(from_buffers[b.key()]);
+    progress << "train: DefNet's backbone starts from " << options.posenet << "\n";
+  }
+  if (fresh && !options.init_run.empty()) {
+    try {
+      LoadRunWeights(options.init_run, "defnet.pt", *net);
+    } catch (const c10::Error& e) {
+      throw Error(options.init_run + ": its DefNet does not fit this run's (backbone, width, " +
+                  "graph): " + e.what_without_backtrace());
+    }
+    progress << "train: starting from the weights of " << options.init_run << "\n";
+  }
+  if (fresh) WriteJsonFile(run_path, run);
+  posenet.net = nullptr;  // PoseNet's work is done (its poses are computed)
+
+  net->to(device);
+  torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.lr));
+  LossWeights weights;
+  weights.silhouette = options.silhouette_weight / (s * s);
+  weights.keypoint_graph = options.keypoint_graph_weight / (s * s);
+  weights.arap = options.arap_weight;
+  LossLayout layout;  // MVBL's deformation stage
+  layout.silhouette_rows = 4;
+  FrameObservations first = scaled[0];
+  for (int c = 0; c < rig.Size(); ++c) first.distance_fields.emplace_back(silhouettes.Mask(0, c));
+  EnergyPool pool(
+      [&] {
+        return std::make_unique<FrameEnergy>(character, &graph, rig, first, weights,
+                                             kDeformationTerms, layout);
+      },
+      threads);
+  BridgeLayout bridge;
+  bridge.groups = kDeformationGroups;
+  bridge.indices.resize(6 * nodes);
+  std::iota(bridge.indices.begin(), bridge.indices.end(), 0);
+  bridge.skip_failed_samples = true;
+  std::mt19937_64 rng(options.seed);
+
+  int start = 0;
+  if (!fresh) {
+    start = LoadTrainingCheckpoint(checkpoint, *net, optimiser, &rng);
+    progress << "train: resuming " << options.out << " at iteration " << start << "\n";
+  }
+  const std::string log_path = options.out + "/log.csv";
+  std::vector<std::string> log_rows = ReadLogRows(log_path, start);
+  auto save = [&](int iteration) {
+    SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
+    WriteLogAndPlot(log_path,
+                    "iteration,loss_total,silhouette,keypoint_graph,arap,lr,seconds,data_s,"
+                    "network_s,bridge_s",
+                    log_rows, options.out + "/loss.png");
+  };
+
+  net->train();
+  std::uniform_int_distribution<size_t> pick(0, cache.valid.size() - 1);
+  const auto began = Clock::now();
+  int done = 0;
+  const int batch = options.batch;
+  std::vector<EnergySample> samples(batch);
+  std::vector<FrameObservations> batch_observations(batch);
+  std::vector<int> items(batch);
+  std::vector<std::vector<int>> sample_cameras(batch);
+  std::vector<int> all_cameras(rig.Size());
+  std::iota(all_cameras.begin(), all_cameras.end(), 0);
+  for (int iteration = start; iteration < options.iterations; ++iteration) {
+    if (options.stop_after >= 0 && done == options.stop_after) return false;
+    const auto step_start = Clock::now();
+    std::vector<torch::Tensor> images;
+    for (int b = 0; b < batch; ++b) {
+      items[b] = cache.valid[pick(rng)];
+      cv::Mat crop = cache.Crop(items[b]).clone();
+      std::mt19937 sample_rng(static_cast<uint32_t>(rng()));
+      if (options.augment) JitterColours(ColourJitter(), &sample_rng, &crop);
+      if (options.crop_scale_jitter > 0 || options.crop_shift_jitter > 0)
+        JitterCropGeometry({options.crop_scale_jitter, options.crop_shift_jitter}, &sample_rng,
+                           &crop);
+      images.push_back(CropToInput(crop));
+      sample_cameras[b] = all_cameras;
+      if (options.silhouette_cameras > 0 && options.silhouette_cameras < rig.Size()) {
+        std::shuffle(sample_cameras[b].begin(), sample_cameras[b].end(), sample_rng);
+        sample_cameras[b].resize(options.silhouette_cameras);
+      }
+    }
+    // Each sample's observations: its frame's detections and the distance fields of its cameras.
+    at::parallel_for(0, batch, 1, [&](int64_t from, int64_t to) {
+      for (int64_t b = from; b < to; ++b) {
+        const CropItem& item = cache.items[items[b]];
+        FrameObservations& o = batch_observations[b];
+        o.keypoints = scaled[item.frame_index].keypoints;
+        o.frame = item.frame;
+        o.input_camera = item.camera;
+        o.world_from_model = ModelFrameOfCamera(sequence.rig().cameras[item.camera]);
+        o.distance_fields.assign(rig.Size(), DistanceField());
+        for (int c : sample_cameras[b])
+          o.distance_fields[c] = DistanceField(silhouettes.Mask(item.frame_index, c));
+      }
+    });
+    for (int b = 0; b < batch; ++b) {
+      samples[b] = EnergySample();
+      samples[b].observations = &batch_observations[b];
+      samples[b].dofs = poses[items[b]].dofs.data();
+      samples[b].translation = poses[items[b]].translation.data();
+    }
+    const double data_seconds = SecondsSince(step_start);
+    const double lr = LearningRate(options.lr_schedule, options.lr, iteration, options.iterations);
+    for (auto& group : optimiser.param_groups())
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    optimiser.zero_grad();
+    auto mark = Clock::now();
+    const torch::Tensor outputs = net->forward(torch::stack(images).to(device));
+    double network_seconds = SecondsSince(mark);
+    mark = Clock::now();
+    BridgeResult result;
+    const torch::Tensor loss = EnergyLoss(outputs, samples, bridge, &pool, &result);
+    const double bridge_seconds = SecondsSince(mark);
+    mark = Clock::now();
+    loss.backward();
+    optimiser.step();
+    network_seconds += SecondsSince(mark);
+    const double seconds = SecondsSince(step_start);
+    int failed = 0;
+    for (const std::string& error : result.evaluation.errors) failed += !error.empty();
+    const Eigen::VectorXd per_term =
+        result.evaluation.term_costs.colwise().sum() / std::max(1, batch - failed);
+    if (failed > 0)
+      progress << "train: iteration " << iteration << ": " << failed << " samples left out, e.g. "
+               << *std::find_if(result.evaluation.errors.begin(), result.evaluation.errors.end(),
+                                [](const std::string& e) { return !e.empty(); })
+               << "\n";
+    char row[320];
+    std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%.9g,%g,%.4f,%.4f,%.4f,%.4f", iteration,
+                  loss.item<double>(), per_term[0], per_term[1], per_term[2], lr, seconds,
+                  data_seconds, network_seconds, bridge_seconds);
+    log_rows.push_back(row);
+    ++done;
+    const double elapsed = SecondsSince(began);
+    const int left = options.iterations - iteration - 1;
+    if (done == 1 || left == 0 || done % 10 == 0) {
+      progress << "train: " << iteration + 1 << "/" << options.iterations << " loss "
+               << loss.item<double>() << " (silhouette " << per_term[0] << ", keypoint graph "
+               << per_term[1] << ", arap " << per_term[2] << "), " << batch * done / elapsed
+               << " images/s (data " << static_cast<int>(1000 * data_seconds) << " ms, network "
+               << static_cast<int>(1000 * network_seconds) << " ms, bridge "
+               << static_cast<int>(1000 * bridge_seconds) << " ms), ETA "
+               << static_cast<int>(elapsed / done * left) << " s\n";
+    }
+    if ((iteration + 1) % options.checkpoint_every == 0 || left == 0) save(iteration + 1);
+  }
+  net->to(torch::kCPU);
+  SaveFinalModel(options.out + "/defnet.pt", *net);
+  return true;
+}
+
+}  // namespace deepcap

@@ -1,0 +1,57 @@
+// Trains DefNet with weak multi-view supervision (Sec. 3.3) while PoseNet stays frozen: each
+// sample is a uniformly drawn training frame f' and camera c' (seeded); DefNet sees c''s crop and
+// regresses the graph's A, T; PoseNet's pose of that crop (learn/crop_poses.h) poses the deformed
+// template (Eq. 10), and the loss is L_sil over the training cameras' masks (at the reduced
+// resolution of learn/silhouette_cache.h), L_kpg over their detections and L_arap, evaluated by
+// the Ceres functors MVBL's deformation stage solves with, through the energy bridge (J^T r
+// w.r.t. A and T).
+// The run folder RUN_D holds, as a PoseNet run does (learn/posenet_training.h):
+//   run.json, crops.bin/.json (linked from the PoseNet run when it holds the same crops),
+//   graph.json (the embedded graph the outputs belong to), posenet_poses.bin, log.csv
+//   (iteration,loss_total,silhouette,keypoint_graph,arap,lr,seconds,data_s,network_s,bridge_s),
+//   loss.png, checkpoint.pt and the final defnet.pt; a killed run resumes exactly.
+// DefNet takes PoseNet's backbone, width, crop size and margin (the two share a crop at test
+// time), and by default starts its backbone from PoseNet's trained one.
+// This header keeps torch out of its includes.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+namespace deepcap {
+
+struct DefNetTrainingOptions {
+  std::string posenet;  // RUN_P, a trained PoseNet run (frozen)
+  std::string dataset;  // a sequence folder with masks
+  std::string out;      // RUN_D
+  std::string cameras;  // training cameras, comma-separated; empty: all
+  std::string frames;   // a selection over the sequence's frames; empty: all
+  // An embedded graph file (deepcap build-graph); empty: graph_nodes nodes from the template.
+  std::string graph;
+  int graph_nodes = 500;
+  int iterations = 1500;
+  int batch = 16;
+  double lr = 1e-4;
+  std::string lr_schedule = "cosine";
+  bool augment = true;
+  bool use_masks = true;  // remove the crops' background (the silhouettes always need the masks)
+  double crop_scale_jitter = 0.1, crop_shift_jitter = 0.05;
+  double silhouette_scale = 0.25;  // resolution of the masks the silhouette term sees
+  int silhouette_cameras = 0;      // per sample, a seeded subset of this many cameras; 0: all
+  double silhouette_weight = 1.0, keypoint_graph_weight = 1.0;
+  double arap_weight = 0.1;       // MVBL's (solve/mvbl.h)
+  bool init_from_posenet = true;  // the backbone starts from PoseNet's weights
+  // A DefNet run whose weights start this one (fine-tuning; its graph must be this run's).
+  std::string init_run;
+  uint64_t seed = 1;
+  int threads = 0;
+  int checkpoint_every = 200;
+  std::string device = "cpu";
+  int stop_after = -1;  // testing
+};
+
+// Trains (or resumes) the run; false when stopped by stop_after.
+bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress);
+
+}  // namespace deepcap

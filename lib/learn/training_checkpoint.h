@@ -1,0 +1,38 @@
+// What every training run (PoseNet, DefNet, their adaptations) keeps in its folder besides the
+// model: the checkpoint (model, optimiser, iteration and the sampler's random state, written
+// atomically) and the per-iteration log (log.csv with its loss curve loss.png), so a killed run
+// resumes exactly where its last checkpoint left it.
+#pragma once
+
+#include <torch/nn/module.h>
+#include <torch/optim/optimizer.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+namespace deepcap {
+
+// Writes `path` atomically.
+void SaveTrainingCheckpoint(const std::string& path, const torch::nn::Module& model,
+                            const torch::optim::Optimizer& optimiser, int iteration,
+                            const std::mt19937_64& rng);
+// Loads `path` into the model, the optimiser and rng; returns the iteration it was saved at.
+int LoadTrainingCheckpoint(const std::string& path, torch::nn::Module& model,
+                           torch::optim::Optimizer& optimiser, std::mt19937_64* rng);
+
+// Loads a run's trained weights into `model`: RUN/final_name, or, while the run is still
+// training, the model of RUN/checkpoint.pt. Returns the checkpoint's iteration, or -1 for the
+// final model; throws Error naming the run without either.
+int LoadRunWeights(const std::string& run_dir, const std::string& final_name,
+                   torch::nn::Module& model);
+// Saves the final model atomically (CPU tensors).
+void SaveFinalModel(const std::string& path, const torch::nn::Module& model);
+
+// The rows of a run's log.csv (header left out), the first `keep` of them.
+std::vector<std::string> ReadLogRows(const std::string& log_csv, size_t keep);
+// Writes log.csv (the header, then the rows) and its loss curve into `png`, atomically.
+void WriteLogAndPlot(const std::string& log_csv, const std::string& header,
+                     const std::vector<std::string>& rows, const std::string& png);
+
+}  // namespace deepcap

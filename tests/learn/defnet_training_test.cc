@@ -1,0 +1,131 @@
+// DefNet's training, inference and adaptation on a tiny synthetic sequence (3 cameras, 4 frames of
+// the DDC actor) with a narrow network, small crops and a 40-node graph: the run's files, exact
+// resume, the deformed meshes of `infer --defnet`, and DefNet adapted on one view.
+#include "learn/defnet_training.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "io/deformation_io.h"
+#include "io/json_util.h"
+#include "io/skeletool_meshes.h"
+#include "learn/posenet_adaptation.h"
+#include "learn/posenet_inference.h"
+#include "tiny_posenet_run.h"
+
+namespace deepcap {
+namespace {
+
+// log.csv without the four timing columns.
+std::vector<std::string> LossColumns(const std::string& log_csv) {
+  std::ifstream in(log_csv);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    for (int i = 0; i < 4; ++i) line = line.substr(0, line.rfind(','));
+    rows.push_back(line);
+  }
+  return rows;
+}
+
+TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
+  if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
+    GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
+  const std::string dir = testing::TempDir("defnet_training");
+  PoseNetTrainingOptions posenet = testing::TinyPoseNetRun(dir, "posenet", 3);
+  posenet.mean_pose_frames = 0;
+  std::ostringstream progress;
+  ASSERT_TRUE(TrainPoseNet(posenet, progress));
+
+  DefNetTrainingOptions options;
+  options.posenet = posenet.out;
+  options.dataset = posenet.dataset;
+  options.out = dir + "/whole";
+  options.graph_nodes = 40;
+  options.iterations = 4;
+  options.batch = 3;
+  options.threads = 2;
+  options.checkpoint_every = 2;
+  options.silhouette_cameras = 2;
+  options.seed = 3;
+  ASSERT_TRUE(TrainDefNet(options, progress)) << progress.str();
+  for (const char* file : {"run.json", "graph.json", "posenet_poses.bin", "log.csv", "loss.png",
+                           "checkpoint.pt", "defnet.pt", "crops.bin"})
+    EXPECT_TRUE(std::filesystem::exists(options.out + "/" + file)) << file;
+  const std::vector<std::string> whole = LossColumns(options.out + "/log.csv");
+  ASSERT_EQ(whole.size(), 5u);
+  EXPECT_EQ(whole[0], "iteration,loss_total,silhouette,keypoint_graph,arap,lr");
+  const nlohmann::json run = ReadJsonFile(options.out + "/run.json");
+  EXPECT_EQ(run.at("net"), "defnet");
+  EXPECT_EQ(run.at("input"), 32);  // PoseNet's crops
+  const int nodes = run.at("num_nodes");
+  EXPECT_GE(nodes, 40);
+  EXPECT_NE(progress.str().find("backbone starts from"), std::string::npos);
+
+  DefNetTrainingOptions stopped = options;
+  stopped.out = dir + "/stopped";
+  stopped.stop_after = 3;  // killed after iteration 3; the last checkpoint is at 2
+  EXPECT_FALSE(TrainDefNet(stopped, progress));
+  stopped.stop_after = -1;
+  ASSERT_TRUE(TrainDefNet(stopped, progress));
+  EXPECT_EQ(LossColumns(stopped.out + "/log.csv"), whole);
+  stopped.lr = 1e-3;
+  EXPECT_THROW(TrainDefNet(stopped, progress), Error);  // other options, same folder
+
+  // Inference with both networks: deformation.json per frame, meshes unlike PoseNet's alone.
+  PoseNetInferenceOptions infer{posenet.out, posenet.dataset, "cam01", "", dir + "/pose_only"};
+  InferPoseNet(infer, progress);
+  infer.out = dir + "/deformed";
+  infer.defnet = options.out;
+  InferPoseNet(infer, progress);
+  const DeformationSequence deformation = ReadDeformation(infer.out + "/deformation.json", nodes);
+  EXPECT_EQ(deformation.frames.size(), 4u);
+  const MeshSequence a = ReadSkeletoolMeshes(dir + "/pose_only/meshes.meshes");
+  const MeshSequence b = ReadSkeletoolMeshes(infer.out + "/meshes.meshes");
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  double moved = 0;
+  for (size_t v = 0; v < a.frames[0].size(); ++v)
+    moved = std::max(moved, (a.frames[0][v] - b.frames[0][v]).norm());
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 200.0);  // the same pose, a deformation of a few steps
+  EXPECT_TRUE(ReadJsonFile(infer.out + "/report.json")["frames"].begin()->contains("defnet_ms"));
+
+  // Adaptation of both networks on cam02 alone.
+  PoseNetAdaptationOptions adapt;
+  adapt.run = posenet.out;
+  adapt.defnet = options.out;
+  adapt.dataset = posenet.dataset;
+  adapt.input_camera = "cam02";
+  adapt.iterations = 2;
+  adapt.batch = 2;
+  adapt.threads = 2;
+  adapt.out = dir + "/adapted";
+  ASSERT_TRUE(AdaptPoseNet(adapt, progress));
+  const nlohmann::json adapted = ReadJsonFile(adapt.out + "/defnet/run.json");
+  EXPECT_EQ(adapted.at("options").at("init_run"), options.out);
+  EXPECT_EQ(adapted.at("options").at("posenet"), adapt.out);
+  EXPECT_EQ(adapted.at("options").at("cameras"), "cam02");
+  EXPECT_EQ(adapted.at("num_nodes"), nodes);
+  EXPECT_TRUE(std::filesystem::exists(adapt.out + "/defnet/defnet.pt"));
+}
+
+TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
+  DefNetTrainingOptions options;
+  options.dataset = "/nonexistent";
+  options.out = testing::TempDir("defnet_refusals") + "/run";
+  EXPECT_THROW(TrainDefNet(options, std::cerr), Error);  // no --posenet
+  options.posenet = "/nonexistent";
+  options.silhouette_scale = 1.5;
+  try {
+    TrainDefNet(options, std::cerr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--silhouette_scale"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace deepcap
