@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# Monocular capture end to end (the paper's Sec. 3.2 and Table 1 for PoseNet): synth the train and
-# test splits of a studio recipe -> train PoseNet with weak multi-view supervision (the CPU
-# defaults) -> infer on the test split from one camera -> eval, printing the table with MVBL
-# (all cameras), the true pose and the mean training pose beside it.
+# Monocular capture end to end (the paper's Sec. 3.2-3.3 and Table 1): synth the train and test
+# splits of a studio recipe -> train PoseNet with weak multi-view supervision (the CPU defaults)
+# -> train DefNet with PoseNet frozen -> infer on the test split from one camera (PoseNet alone,
+# with DefNet, each with and without smoothing) -> eval, printing the table with MVBL (all
+# cameras), the true pose and the mean training pose beside it.
 # Usage: scripts/mono.sh [ddc|bcn|bcn_heldout]   (default: ddc when ../shared is present, else bcn)
 #   bcn: the recipe's splits, train on CMU 01_01 (jumps), test on 01_03 (climb, hang, swing): poses
 #        the training never shows. bcn_heldout: 01_03 alone, split in time as DDC's recipe is
 #        (train on its first 3400 frames, test on the 1110 after them).
 # Every stage resumes when the script is started again (synth and train continue where they
-# stopped); delete out/mono/<recipe> to start over. Extra train flags: MONO_TRAIN_FLAGS.
+# stopped); delete out/mono/<recipe> to start over. Extra train flags: MONO_TRAIN_FLAGS (PoseNet)
+# and MONO_DEFNET_FLAGS (DefNet).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ddc=../shared/data/ddc
@@ -40,12 +42,27 @@ stage "synth the test split"
 stage "train PoseNet (CPU defaults; resumes)"
 # shellcheck disable=SC2086
 "$bin" train --net=posenet --dataset="$out/train" --out="$out/posenet" ${MONO_TRAIN_FLAGS:-}
+stage "train DefNet, PoseNet frozen (CPU defaults; resumes)"
+graph=()  # DDC: the original's 852-node graph, as MVBL uses it; else 500 nodes from the template
+if [ "$recipe" = ddc ]; then
+  "$bin" build-graph --character="$ddc/ddc.character" --graph_mesh="$ddc/ddc_graph.obj" \
+    --out="$out/graph.json" > /dev/null
+  graph=(--graph="$out/graph.json")
+fi
+# shellcheck disable=SC2086
+"$bin" train --net=defnet --posenet="$out/posenet" --dataset="$out/train" "${graph[@]}" \
+  --out="$out/defnet" ${MONO_DEFNET_FLAGS:-}
 stage "infer from cam00 alone"
-"$bin" infer --run="$out/posenet" --dataset="$out/test" --input_camera=cam00 --out="$out/pred"
-"$bin" infer --run="$out/posenet" --dataset="$out/test" --input_camera=cam00 --smooth=5 \
-  --out="$out/pred_smooth"
-stage "context rows: MVBL pose stage (all cameras), the true pose, the mean training pose"
+for smooth in 0 5; do
+  suffix=""; [ "$smooth" = 0 ] || suffix=_smooth
+  "$bin" infer --run="$out/posenet" --dataset="$out/test" --input_camera=cam00 --smooth=$smooth \
+    --out="$out/pred$suffix"
+  "$bin" infer --run="$out/posenet" --defnet="$out/defnet" --dataset="$out/test" \
+    --input_camera=cam00 --smooth=$smooth --out="$out/pred_defnet$suffix"
+done
+stage "context rows: MVBL (all cameras; pose stage, and both stages), the true pose, the mean training pose"
 "$bin" mvbl --dataset="$out/test" --stages=pose --out="$out/mvbl" > /dev/null
+"$bin" mvbl --dataset="$out/test" "${graph[@]}" --out="$out/mvbl_full" > /dev/null
 mkdir -p "$out/true_pose" "$out/mean_pose"
 character=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['character'])" \
   "$out/test/sequence.json")
@@ -58,7 +75,7 @@ character=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['cha
 stage "eval (14 joints, every test frame, cam00's view for the surface)"
 "$bin" eval --dataset="$out/test" --input_camera=cam00 --joints=14 --pose_every=1 \
   --surface_every=10 \
-  --compare="$out/pred,$out/pred_smooth,$out/mvbl,$out/true_pose,$out/mean_pose" \
-  --labels="PoseNet (cam00),PoseNet + smoothing (5),MVBL (all cameras),true pose,mean training pose" \
+  --compare="$out/pred,$out/pred_smooth,$out/pred_defnet,$out/pred_defnet_smooth,$out/mvbl,$out/mvbl_full,$out/true_pose,$out/mean_pose" \
+  --labels="PoseNet (cam00),PoseNet + smoothing (5),PoseNet + DefNet,PoseNet + DefNet + smoothing (5),MVBL pose stage (all cameras),MVBL (all cameras),true pose,mean training pose" \
   --out="$out/table.json" --plot="$out/pck.png"
 echo "mono: $recipe done in $(( $(date +%s) - start )) s; outputs in $out/"

@@ -147,6 +147,13 @@ check "bad character names file and line" fails_with "bad.character:2" "$bin" in
 check "help exits 0" [ $? -eq 0 ]
 check "help lists the command's flags" grep -q -e "-crop_jitter" "$tmp/help"
 check "help leaves out torch's flags" bash -c "! grep -q caffe2 '$tmp/help'"
+check "defnet needs a posenet run" fails_with "^deepcap train: error: --posenet" "$bin" train \
+  --net=defnet --dataset="$tmp" --out="$tmp/d"
+check "posenet refuses --posenet" fails_with "only for --net=defnet" "$bin" train --net=posenet \
+  --posenet="$tmp" --dataset="$tmp" --out="$tmp/p"
+check "unknown net" fails_with "expected posenet or defnet" "$bin" train --net=other
+check "defnet scale range" fails_with "silhouette_scale" "$bin" train --net=defnet \
+  --posenet="$tmp" --dataset="$tmp" --out="$tmp/d" --silhouette_scale=2
 "$bin" frobnicate > /dev/null 2>&1 && { echo "FAILED: unknown command exits 0"; failures=$((failures + 1)); }
 
 echo "cli: $passed passed, $failures failed, $skipped skipped"

@@ -2,8 +2,12 @@
 // bridge (the Ceres energies of the batch through the EnergyPool, both threads): DDC actor,
 // 14 cameras, L_kp with the global alignment + L_limit, batch 32, random images.
 // Arguments: the input size (128, the CPU default; 256, the paper's) and the backbone depth.
+// A DefNet training step's bridge (L_sil + L_kpg + L_arap of a batch of 16 at a quarter of the
+// image's resolution, with every camera's silhouette or a subset of them) and its data (each
+// sample's distance fields from the small masks).
 // And monocular inference per frame (crop, network, alignment, skinning; image decoding not
-// included), ResNet-18 at 128, an untrained network in a run folder made here.
+// included), ResNet-18 at 128, an untrained network in a run folder made here, with and without
+// DefNet (the 852-node graph).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
@@ -12,7 +16,11 @@
 
 #include "core/heap_reuse.h"
 #include "io/json_util.h"
+#include "io/graph_io.h"
+#include "learn/defnet.h"
+#include "learn/defnet_predictor.h"
 #include "learn/energy_bridge.h"
+#include "learn/silhouette_cache.h"
 #include "learn/posenet.h"
 #include "learn/posenet_predictor.h"
 #include "losses/ddc_frame_scene.h"
@@ -101,6 +109,94 @@ BENCHMARK(BM_PoseNetTrainingStep)
     ->UseRealTime()
     ->MinTime(5.0);
 
+// The DDC frame seen by the ring at a quarter resolution: per camera the small coverage mask and
+// the scaled detections.
+struct SmallFrame {
+  Rig rig;
+  std::vector<cv::Mat> masks;
+  FrameObservations observations;  // keypoints and distance fields of every camera
+};
+
+const SmallFrame& TheSmallFrame() {
+  static const SmallFrame frame = [] {
+    const testing::DdcFrameScene& scene = *testing::DdcFrameScene::Get();
+    SmallFrame f;
+    f.rig = RigAtScale(*scene.rig, 0.25);
+    FrameState truth(*scene.character, scene.graph.get(), f.rig);
+    truth.parameters().dofs() = scene.pose;
+    Rasterizer rasterizer;
+    truth.Update();
+    for (int c = 0; c < f.rig.Size(); ++c) {
+      cv::Mat coverage;
+      rasterizer.RenderCoverage(f.rig.cameras[c], scene.character->mesh.faces, truth.projected(c),
+                                &coverage);
+      f.masks.push_back(coverage);
+      f.observations.distance_fields.emplace_back(coverage);
+      std::vector<Eigen::Vector3d> keypoints;
+      for (const Eigen::Vector3d& l : truth.landmarks_in_world()) {
+        const Eigen::Vector2d p = f.rig.cameras[c].Project(l);
+        keypoints.emplace_back(p.x() + 1.0, p.y(), 0.9);
+      }
+      f.observations.keypoints.push_back(keypoints);
+    }
+    return f;
+  }();
+  return frame;
+}
+
+void BM_DefNetBridge(benchmark::State& state) {
+  const testing::DdcFrameScene* scene = testing::DdcFrameScene::Get();
+  if (!scene) {
+    state.SkipWithError("shared DDC data not found");
+    return;
+  }
+  KeepFreedHeapForReuse();
+  const SmallFrame& frame = TheSmallFrame();
+  const int cameras = static_cast<int>(state.range(0)), batch = 16;
+  std::vector<FrameObservations> observations(batch, frame.observations);
+  for (FrameObservations& o : observations)
+    for (int c = cameras; c < frame.rig.Size(); ++c) o.distance_fields[c] = DistanceField();
+  LossWeights weights;
+  weights.silhouette = weights.keypoint_graph = 16.0;
+  weights.arap = 0.1;
+  LossLayout layout;
+  EnergyPool pool(
+      [&] {
+        return std::make_unique<FrameEnergy>(*scene->character, scene->graph.get(), frame.rig,
+                                             frame.observations, weights, kDeformationTerms,
+                                             layout);
+      },
+      std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<EnergySample> samples(batch);
+  for (int b = 0; b < batch; ++b) {
+    samples[b].observations = &observations[b];
+    samples[b].dofs = scene->pose.data();
+  }
+  BridgeLayout bridge;
+  bridge.groups = kDeformationGroups;
+  for (int j = 0; j < 6 * scene->graph->NumNodes(); ++j) bridge.indices.push_back(j);
+  torch::manual_seed(1);
+  const torch::Tensor outputs = 0.01 * torch::randn({batch, 6 * scene->graph->NumNodes()});
+  for (auto _ : state) benchmark::DoNotOptimize(EnergyLoss(outputs, samples, bridge, &pool));
+  state.counters["samples_per_s"] =
+      benchmark::Counter(batch * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DefNetBridge)->Arg(14)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One sample's distance fields (every camera) from the small masks, on one thread.
+void BM_DefNetSampleDistanceFields(benchmark::State& state) {
+  if (!testing::DdcFrameScene::Get()) {
+    state.SkipWithError("shared DDC data not found");
+    return;
+  }
+  const SmallFrame& frame = TheSmallFrame();
+  for (auto _ : state)
+    for (const cv::Mat& mask : frame.masks) benchmark::DoNotOptimize(DistanceField(mask));
+  state.SetLabel(std::to_string(frame.masks[0].cols) + "x" + std::to_string(frame.masks[0].rows) +
+                 " masks, 14 cameras");
+}
+BENCHMARK(BM_DefNetSampleDistanceFields)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_MonocularFrame(benchmark::State& state) {
   const testing::DdcFrameScene* scene = testing::DdcFrameScene::Get();
   if (!scene) {
@@ -121,6 +217,20 @@ void BM_MonocularFrame(benchmark::State& state) {
   torch::save(PoseNet(ResNetDepth::k18, 64, std::vector<double>(regressed.size(), 0.0)),
               run + "/posenet.pt");
   PoseNetPredictor predictor(character, run);
+  std::unique_ptr<DefNetPredictor> defnet;
+  if (state.range(0)) {  // DefNet on the same crop, the 852-node graph
+    const std::string defnet_run = testing::TempDir("learn_benchmark_defnet");
+    WriteEmbeddedGraph(defnet_run + "/graph.json", *scene->graph);
+    WriteJsonFile(defnet_run + "/run.json", {{"net", "defnet"},
+                                             {"num_nodes", scene->graph->NumNodes()},
+                                             {"backbone", "resnet18"},
+                                             {"width", 64},
+                                             {"input", 128},
+                                             {"crop_margin", 0.2}});
+    torch::save(DefNet(ResNetDepth::k18, 64, scene->graph->NumNodes()), defnet_run + "/defnet.pt");
+    defnet = std::make_unique<DefNetPredictor>(character, defnet_run);
+  }
+  std::vector<double> node_euler, node_translation;
   const Camera& camera = scene->rig->cameras[0];
   std::vector<Eigen::Vector3d> detections;
   for (const Eigen::Vector3d& l : testing::PosedLandmarks(character, scene->pose)) {
@@ -131,9 +241,10 @@ void BM_MonocularFrame(benchmark::State& state) {
   cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
   mask.setTo(255);
   MonocularPose pose;
-  double crop = 0, network = 0, alignment = 0;
+  double crop = 0, network = 0, alignment = 0, deformation = 0;
   for (auto _ : state) {
     predictor.Predict(camera, image, mask, detections, &pose);
+    if (defnet) deformation += defnet->Deform(&pose, &node_euler, &node_translation);
     crop += pose.crop_ms;
     network += pose.network_ms;
     alignment += pose.alignment_skinning_ms;
@@ -143,8 +254,9 @@ void BM_MonocularFrame(benchmark::State& state) {
   state.counters["crop_ms"] = crop / n;
   state.counters["network_ms"] = network / n;
   state.counters["alignment_skinning_ms"] = alignment / n;
+  if (defnet) state.counters["defnet_ms"] = deformation / n;
 }
-BENCHMARK(BM_MonocularFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MonocularFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace deepcap
