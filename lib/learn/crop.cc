@@ -103,4 +103,12 @@ void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv:
   *bgr = out;
 }
 
+cv::Mat AugmentCrop(const cv::Mat& crop, bool colours, const CropGeometryJitter& geometry,
+                    std::mt19937* rng) {
+  cv::Mat out = crop.clone();
+  if (colours) JitterColours(ColourJitter(), rng, &out);
+  if (geometry.scale > 0 || geometry.shift > 0) JitterCropGeometry(geometry, rng, &out);
+  return out;
+}
+
 }  // namespace deepcap

@@ -47,4 +47,9 @@ struct CropGeometryJitter {
 };
 void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr);
 
+// A training sample's input from a cached crop: a copy, colour-jittered when `colours`, then
+// geometrically jittered unless both ranges are 0, both drawn from `rng` in that order.
+cv::Mat AugmentCrop(const cv::Mat& crop, bool colours, const CropGeometryJitter& geometry,
+                    std::mt19937* rng);
+
 }  // namespace deepcap

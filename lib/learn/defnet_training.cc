@@ -198,7 +198,12 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   net->to(device);
   torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.lr));
   LossWeights weights;
-  weights.silhouette = options.silhouette_weight / (s * s);
+  // With a camera subset, each sample's silhouette term is scaled so that its expectation over
+  // the subsets is the term over every camera.
+  const int subset = options.silhouette_cameras > 0 && options.silhouette_cameras < rig.Size()
+                         ? options.silhouette_cameras
+                         : rig.Size();
+  weights.silhouette = options.silhouette_weight / (s * s) * rig.Size() / subset;
   weights.keypoint_graph = options.keypoint_graph_weight / (s * s);
   weights.arap = options.arap_weight;
   LossLayout layout;  // MVBL's deformation stage
@@ -250,17 +255,14 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     std::vector<torch::Tensor> images;
     for (int b = 0; b < batch; ++b) {
       items[b] = cache.valid[pick(rng)];
-      cv::Mat crop = cache.Crop(items[b]).clone();
       std::mt19937 sample_rng(static_cast<uint32_t>(rng()));
-      if (options.augment) JitterColours(ColourJitter(), &sample_rng, &crop);
-      if (options.crop_scale_jitter > 0 || options.crop_shift_jitter > 0)
-        JitterCropGeometry({options.crop_scale_jitter, options.crop_shift_jitter}, &sample_rng,
-                           &crop);
-      images.push_back(CropToInput(crop));
+      images.push_back(CropToInput(
+          AugmentCrop(cache.Crop(items[b]), options.augment,
+                      {options.crop_scale_jitter, options.crop_shift_jitter}, &sample_rng)));
       sample_cameras[b] = all_cameras;
-      if (options.silhouette_cameras > 0 && options.silhouette_cameras < rig.Size()) {
+      if (subset < rig.Size()) {
         std::shuffle(sample_cameras[b].begin(), sample_cameras[b].end(), sample_rng);
-        sample_cameras[b].resize(options.silhouette_cameras);
+        sample_cameras[b].resize(subset);
       }
     }
     // Each sample's observations: its frame's detections and the distance fields of its cameras.
@@ -285,8 +287,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     }
     const double data_seconds = SecondsSince(step_start);
     const double lr = LearningRate(options.lr_schedule, options.lr, iteration, options.iterations);
-    for (auto& group : optimiser.param_groups())
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    SetAdamLearningRate(optimiser, lr);
     optimiser.zero_grad();
     auto mark = Clock::now();
     const torch::Tensor outputs = net->forward(torch::stack(images).to(device));
@@ -300,15 +301,9 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     optimiser.step();
     network_seconds += SecondsSince(mark);
     const double seconds = SecondsSince(step_start);
-    int failed = 0;
-    for (const std::string& error : result.evaluation.errors) failed += !error.empty();
+    const int failed = ReportFailedSamples(result.evaluation.errors, iteration, progress);
     const Eigen::VectorXd per_term =
         result.evaluation.term_costs.colwise().sum() / std::max(1, batch - failed);
-    if (failed > 0)
-      progress << "train: iteration " << iteration << ": " << failed << " samples left out, e.g. "
-               << *std::find_if(result.evaluation.errors.begin(), result.evaluation.errors.end(),
-                                [](const std::string& e) { return !e.empty(); })
-               << "\n";
     char row[320];
     std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%.9g,%g,%.4f,%.4f,%.4f,%.4f", iteration,
                   loss.item<double>(), per_term[0], per_term[1], per_term[2], lr, seconds,

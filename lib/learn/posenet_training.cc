@@ -192,13 +192,10 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     std::vector<torch::Tensor> images;
     for (int s = 0; s < options.batch; ++s) {
       const int item = cache.valid[pick(rng)];
-      cv::Mat crop = cache.Crop(item).clone();
       std::mt19937 jitter_rng(static_cast<uint32_t>(rng()));
-      if (options.augment) JitterColours(ColourJitter(), &jitter_rng, &crop);
-      if (options.crop_scale_jitter > 0 || options.crop_shift_jitter > 0)
-        JitterCropGeometry({options.crop_scale_jitter, options.crop_shift_jitter}, &jitter_rng,
-                           &crop);
-      images.push_back(CropToInput(crop));
+      images.push_back(CropToInput(
+          AugmentCrop(cache.Crop(item), options.augment,
+                      {options.crop_scale_jitter, options.crop_shift_jitter}, &jitter_rng)));
       const int camera = cache.items[item].camera;
       batch_observations[s] = observations[cache.items[item].frame_index];
       batch_observations[s].world_from_model = ModelFrameOfCamera(sequence.rig().cameras[camera]);
@@ -207,8 +204,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
       samples[s].observations = &batch_observations[s];
     }
     const double lr = LearningRate(options.lr_schedule, options.lr, iteration, options.iterations);
-    for (auto& group : optimiser.param_groups())
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    SetAdamLearningRate(optimiser, lr);
     optimiser.zero_grad();
     const torch::Tensor outputs = net->forward(torch::stack(images).to(device));
     BridgeResult result;
@@ -216,15 +212,9 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
     loss.backward();
     optimiser.step();
     const double seconds = SecondsSince(step_start);
-    int failed = 0;
-    for (const std::string& error : result.evaluation.errors) failed += !error.empty();
+    const int failed = ReportFailedSamples(result.evaluation.errors, iteration, progress);
     const Eigen::VectorXd per_term =
         result.evaluation.term_costs.colwise().sum() / (options.batch - failed);
-    if (failed > 0)
-      progress << "train: iteration " << iteration << ": " << failed << " samples left out, e.g. "
-               << *std::find_if(result.evaluation.errors.begin(), result.evaluation.errors.end(),
-                                [](const std::string& e) { return !e.empty(); })
-               << "\n";
     char row[256];
     std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%g,%.4f", iteration, loss.item<double>(),
                   per_term[0], per_term[1], lr, seconds);

@@ -1,5 +1,6 @@
 #include "learn/training_checkpoint.h"
 
+#include <torch/optim/adam.h>
 #include <torch/serialize.h>
 
 #include <algorithm>
@@ -82,6 +83,23 @@ std::vector<std::string> ReadLogRows(const std::string& log_csv, size_t keep) {
   if (!rows.empty()) rows.erase(rows.begin());  // the header
   rows.resize(std::min(rows.size(), keep));
   return rows;
+}
+
+void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr) {
+  for (auto& group : optimiser.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
+int ReportFailedSamples(const std::vector<std::string>& errors, int iteration,
+                        std::ostream& progress) {
+  int failed = 0;
+  for (const std::string& error : errors) failed += !error.empty();
+  if (failed > 0)
+    progress << "train: iteration " << iteration << ": " << failed << " samples left out, e.g. "
+             << *std::find_if(errors.begin(), errors.end(),
+                              [](const std::string& e) { return !e.empty(); })
+             << "\n";
+  return failed;
 }
 
 void WriteLogAndPlot(const std::string& log_csv, const std::string& header,

@@ -7,6 +7,7 @@
 #include <torch/nn/module.h>
 #include <torch/optim/optimizer.h>
 
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -31,6 +32,12 @@ void SaveFinalModel(const std::string& path, const torch::nn::Module& model);
 
 // The rows of a run's log.csv (header left out), the first `keep` of them.
 std::vector<std::string> ReadLogRows(const std::string& log_csv, size_t keep);
+// Sets every parameter group's Adam learning rate.
+void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr);
+// Reports samples the bridge left out of an iteration ("N samples left out, e.g. <error>") to
+// `progress`; returns how many there were.
+int ReportFailedSamples(const std::vector<std::string>& errors, int iteration,
+                        std::ostream& progress);
 // Writes log.csv (the header, then the rows) and its loss curve into `png`, atomically.
 void WriteLogAndPlot(const std::string& log_csv, const std::string& header,
                      const std::vector<std::string>& rows, const std::string& png);

@@ -121,5 +121,22 @@ TEST(Crop, GeometryJitterZoomsAboutTheCentreAndShiftsWithinItsRange) {
   EXPECT_THROW(JitterCropGeometry({0.1, 0}, &small, &out), Error);
 }
 
+TEST(Crop, AugmentCropCopiesThenJittersColoursThenGeometryFromOneStream) {
+  cv::Mat crop(33, 33, CV_8UC3, cv::Scalar(40, 120, 200));
+  crop(cv::Rect(20, 5, 4, 4)) = cv::Scalar(255, 255, 255);
+  std::mt19937 rng(4);
+  const cv::Mat plain = AugmentCrop(crop, false, {0, 0}, &rng);
+  EXPECT_EQ(cv::norm(plain, crop, cv::NORM_INF), 0.0);
+  EXPECT_NE(plain.data, crop.data);  // a copy: the cache is never written
+  cv::Mat expected = crop.clone();
+  std::mt19937 a(7), b(7);
+  JitterColours(ColourJitter(), &a, &expected);
+  JitterCropGeometry({0.1, 0.05}, &a, &expected);
+  const cv::Mat augmented = AugmentCrop(crop, true, {0.1, 0.05}, &b);
+  EXPECT_EQ(cv::norm(augmented, expected, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(augmented, crop, cv::NORM_INF), 0.0);
+  EXPECT_EQ(a(), b());  // both drew the same numbers
+}
+
 }  // namespace
 }  // namespace deepcap
