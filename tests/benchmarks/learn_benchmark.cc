@@ -15,14 +15,14 @@
 #include <thread>
 
 #include "core/heap_reuse.h"
-#include "io/json_util.h"
 #include "io/graph_io.h"
+#include "io/json_util.h"
 #include "learn/defnet.h"
 #include "learn/defnet_predictor.h"
 #include "learn/energy_bridge.h"
-#include "learn/silhouette_cache.h"
 #include "learn/posenet.h"
 #include "learn/posenet_predictor.h"
+#include "learn/silhouette_cache.h"
 #include "losses/ddc_frame_scene.h"
 #include "losses/keypoint_scene.h"
 
