@@ -25,6 +25,9 @@ DEFINE_int32(silhouette_cameras, 0,
              "defnet: per sample, the silhouettes of a seeded random subset of this many cameras "
              "(0: all)");
 DEFINE_bool(init_from_posenet, true, "defnet: start DefNet's backbone from PoseNet's weights");
+DEFINE_bool(posenet_on_augmented_crops, false,
+            "defnet: pose each sample by PoseNet on the augmented crop DefNet sees (one more "
+            "forward pass a step) instead of once per crop without augmentation");
 DEFINE_string(backbone, "resnet18", "resnet18, resnet34 or resnet50");
 DEFINE_int32(width, 64, "the backbone's first channel count (64: the standard networks)");
 DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the paper's)");
@@ -96,6 +99,7 @@ int RunTrainDefNet() {
   options.keypoint_graph_weight = FLAGS_keypoint_graph_weight;
   options.arap_weight = FLAGS_arap_weight;
   options.init_from_posenet = FLAGS_init_from_posenet;
+  options.posenet_on_augmented_crops = FLAGS_posenet_on_augmented_crops;
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
   options.threads = FLAGS_threads;
   options.checkpoint_every = FLAGS_checkpoint_every;

@@ -37,27 +37,31 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Options added later are recorded only when they differ from their defaults, so runs made
+// before them still resume.
 nlohmann::json OptionsToJson(const DefNetTrainingOptions& o) {
-  return {{"posenet", o.posenet},
-          {"dataset", o.dataset},
-          {"cameras", o.cameras},
-          {"frames", o.frames},
-          {"graph", o.graph},
-          {"graph_nodes", o.graph_nodes},
-          {"iterations", o.iterations},
-          {"batch", o.batch},
-          {"lr", o.lr},
-          {"lr_schedule", o.lr_schedule},
-          {"augment", o.augment},
-          {"use_masks", o.use_masks},
-          {"crop_jitter", {o.crop_scale_jitter, o.crop_shift_jitter}},
-          {"silhouette_scale", o.silhouette_scale},
-          {"silhouette_cameras", o.silhouette_cameras},
-          {"weights", {o.silhouette_weight, o.keypoint_graph_weight, o.arap_weight}},
-          {"init_from_posenet", o.init_from_posenet},
-          {"init_run", o.init_run},
-          {"seed", o.seed},
-          {"checkpoint_every", o.checkpoint_every}};
+  nlohmann::json j = {{"posenet", o.posenet},
+                      {"dataset", o.dataset},
+                      {"cameras", o.cameras},
+                      {"frames", o.frames},
+                      {"graph", o.graph},
+                      {"graph_nodes", o.graph_nodes},
+                      {"iterations", o.iterations},
+                      {"batch", o.batch},
+                      {"lr", o.lr},
+                      {"lr_schedule", o.lr_schedule},
+                      {"augment", o.augment},
+                      {"use_masks", o.use_masks},
+                      {"crop_jitter", {o.crop_scale_jitter, o.crop_shift_jitter}},
+                      {"silhouette_scale", o.silhouette_scale},
+                      {"silhouette_cameras", o.silhouette_cameras},
+                      {"weights", {o.silhouette_weight, o.keypoint_graph_weight, o.arap_weight}},
+                      {"init_from_posenet", o.init_from_posenet},
+                      {"init_run", o.init_run},
+                      {"seed", o.seed},
+                      {"checkpoint_every", o.checkpoint_every}};
+  if (o.posenet_on_augmented_crops) j["posenet_on_augmented_crops"] = true;
+  return j;
 }
 
 void CheckOptions(const DefNetTrainingOptions& o) {
@@ -133,6 +137,15 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     if (before.value("options", nlohmann::json()) != run["options"])
       throw Error(run_path + ": the run was made with other options; choose another --out");
   }
+  // A finished run (its model and a log of every iteration) has nothing left to do: return
+  // before the minutes of preparing its data.
+  if (!fresh && std::filesystem::exists(options.out + "/defnet.pt") &&
+      ReadLogRows(options.out + "/log.csv", options.iterations).size() ==
+          static_cast<size_t>(options.iterations)) {
+    progress << "train: " << options.out << " is complete (" << options.iterations
+             << " iterations)\n";
+    return true;
+  }
   // The graph: the run's own copy once written, so outputs and graph always belong together.
   EmbeddedGraph graph;
   if (std::filesystem::exists(graph_path)) {
@@ -193,7 +206,12 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     progress << "train: starting from the weights of " << options.init_run << "\n";
   }
   if (fresh) WriteJsonFile(run_path, run);
-  posenet.net = nullptr;  // PoseNet's work is done (its poses are computed)
+  if (options.posenet_on_augmented_crops) {
+    posenet.net->to(device);
+  } else {
+    posenet.net = nullptr;  // PoseNet's work is done (its poses are computed)
+  }
+  std::vector<CropPose> augmented_poses(options.batch);
 
   net->to(device);
   torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.lr));
@@ -284,6 +302,26 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
       samples[b].observations = &batch_observations[b];
       samples[b].dofs = poses[items[b]].dofs.data();
       samples[b].translation = poses[items[b]].translation.data();
+    }
+    if (options.posenet_on_augmented_crops) {
+      // The frozen PoseNet on the very input DefNet sees, as at test time.
+      torch::NoGradGuard no_grad;
+      const torch::Tensor out = posenet.net->forward(torch::stack(images).to(device))
+                                    .to(torch::kCPU, torch::kDouble)
+                                    .contiguous();
+      const double* o = out.data_ptr<double>();
+      for (int b = 0; b < batch; ++b) {
+        const CropItem& item = cache.items[items[b]];
+        CropPose& pose = augmented_poses[b];
+        pose.dofs = character.rest_dofs;
+        for (size_t j = 0; j < posenet.regressed.size(); ++j)
+          pose.dofs[posenet.regressed[j]] = o[b * posenet.regressed.size() + j];
+        pose.translation =
+            AlignedTranslation(character, pose.dofs, batch_observations[b].world_from_model,
+                               sequence.rig(), observations[item.frame_index].keypoints);
+        samples[b].dofs = pose.dofs.data();
+        samples[b].translation = pose.translation.data();
+      }
     }
     const double data_seconds = SecondsSince(step_start);
     const double lr = LearningRate(options.lr_schedule, options.lr, iteration, options.iterations);

@@ -44,6 +44,9 @@ struct DefNetTrainingOptions {
   double silhouette_weight = 1.0, keypoint_graph_weight = 1.0;
   double arap_weight = 0.1;       // MVBL's (solve/mvbl.h)
   bool init_from_posenet = true;  // the backbone starts from PoseNet's weights
+  // The frozen PoseNet's pose of each sample from the augmented crop DefNet sees (one more
+  // forward pass a step), instead of its pose of the un-augmented crop computed once.
+  bool posenet_on_augmented_crops = false;
   // A DefNet run whose weights start this one (fine-tuning; its graph must be this run's).
   std::string init_run;
   uint64_t seed = 1;

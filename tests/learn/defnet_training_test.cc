@@ -72,8 +72,24 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   stopped.stop_after = -1;
   ASSERT_TRUE(TrainDefNet(stopped, progress));
   EXPECT_EQ(LossColumns(stopped.out + "/log.csv"), whole);
+  std::ostringstream again;  // started once more, a finished run returns at once
+  ASSERT_TRUE(TrainDefNet(stopped, again));
+  EXPECT_NE(again.str().find("is complete"), std::string::npos) << again.str();
+  EXPECT_EQ(again.str().find("silhouettes:"), std::string::npos);
   stopped.lr = 1e-3;
   EXPECT_THROW(TrainDefNet(stopped, progress), Error);  // other options, same folder
+
+  // Posed by PoseNet on each augmented crop instead: other poses, so another loss, from the
+  // same samples.
+  DefNetTrainingOptions augmented = options;
+  augmented.out = dir + "/augmented";
+  augmented.iterations = 1;
+  augmented.posenet_on_augmented_crops = true;
+  ASSERT_TRUE(TrainDefNet(augmented, progress));
+  const std::vector<std::string> first = LossColumns(augmented.out + "/log.csv");
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_NE(first[1].substr(0, first[1].rfind(',')), whole[1].substr(0, whole[1].rfind(',')));
+  EXPECT_TRUE(ReadJsonFile(augmented.out + "/run.json")["options"]["posenet_on_augmented_crops"]);
 
   // Inference with both networks: deformation.json per frame, meshes unlike PoseNet's alone.
   PoseNetInferenceOptions infer{posenet.out, posenet.dataset, "cam01", "", dir + "/pose_only"};
