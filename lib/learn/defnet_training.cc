@@ -113,6 +113,9 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   const nlohmann::json posenet_record = ReadJsonFile(options.posenet + "/run.json");
   PoseNetRun posenet = OpenPoseNetRun(options.posenet, character.skeleton);
   const nlohmann::json& posenet_options = posenet_record.at("options");
+  if (posenet.checkpoint_iteration >= 0)
+    progress << "train: " << options.posenet << " has no posenet.pt yet; its checkpoint at "
+             << "iteration " << posenet.checkpoint_iteration << " poses DefNet's samples\n";
   std::vector<int> frames;
   const std::vector<int>& all = sequence.info().frames;
   for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
