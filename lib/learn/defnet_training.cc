@@ -30,6 +30,7 @@
 #include "learn/posenet_input.h"
 #include "learn/silhouette_cache.h"
 #include "learn/training_checkpoint.h"
+#include "learn/training_setup.h"
 #include "solve/frame_observations_io.h"
 
 namespace deepcap {
@@ -99,27 +100,18 @@ void LinkCropCache(const std::string& posenet_run, const std::string& out) {
 
 bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   CheckOptions(options);
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  torch::set_num_threads(threads);
-  KeepFreedHeapForReuse();
+  const int threads = StartTrainingThreads(options.threads);
   const torch::Device device(options.device);
 
   const Sequence sequence = Sequence::Open(options.dataset, SplitList(options.cameras));
-  CharacterOptions character_options;
-  character_options.landmarks_path = sequence.LandmarksPath();
-  const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
+  const Character character = LoadSequenceCharacter(sequence);
   const nlohmann::json posenet_record = ReadJsonFile(options.posenet + "/run.json");
   PoseNetRun posenet = OpenPoseNetRun(options.posenet, character.skeleton);
   const nlohmann::json& posenet_options = posenet_record.at("options");
   if (posenet.checkpoint_iteration >= 0)
     progress << "train: " << options.posenet << " has no posenet.pt yet; its checkpoint at "
              << "iteration " << posenet.checkpoint_iteration << " poses DefNet's samples\n";
-  std::vector<int> frames;
-  const std::vector<int>& all = sequence.info().frames;
-  for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
-    frames.push_back(all[i]);
+  const std::vector<int> frames = SelectSequenceFrames(sequence, options.frames);
 
   std::filesystem::create_directories(options.out);
   const std::string run_path = options.out + "/run.json", graph_path = options.out + "/graph.json";
@@ -134,12 +126,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
                         {"crop_margin", posenet.crop_margin},
                         {"translation_unit_mm", kDefNetTranslationUnitMm},
                         {"options", OptionsToJson(options)}};
-  const bool fresh = !std::filesystem::exists(checkpoint);
-  if (std::filesystem::exists(run_path)) {
-    const nlohmann::json before = ReadJsonFile(run_path);
-    if (before.value("options", nlohmann::json()) != run["options"])
-      throw Error(run_path + ": the run was made with other options; choose another --out");
-  }
+  const bool fresh = CheckRunRecord(options.out, run["options"]);
   // A finished run (its model and a log of every iteration) has nothing left to do: return
   // before the minutes of preparing its data.
   if (!fresh && std::filesystem::exists(options.out + "/defnet.pt") &&

@@ -30,6 +30,7 @@
 #include "learn/posenet_input.h"
 #include "learn/pretrained_weights.h"
 #include "learn/training_checkpoint.h"
+#include "learn/training_setup.h"
 #include "solve/frame_observations_io.h"
 
 namespace deepcap {
@@ -74,23 +75,14 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
         options.crop_shift_jitter >= 0 && options.crop_shift_jitter < 1))
     throw Error("--crop_jitter: expected a zoom and a shift range in [0, 1)");
   CheckLearningRateSchedule(options.lr_schedule);
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  torch::set_num_threads(threads);
-  KeepFreedHeapForReuse();
+  const int threads = StartTrainingThreads(options.threads);
   const torch::Device device(options.device);
 
   const Sequence sequence = Sequence::Open(options.dataset, SplitList(options.cameras));
-  CharacterOptions character_options;
-  character_options.landmarks_path = sequence.LandmarksPath();
-  const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
+  const Character character = LoadSequenceCharacter(sequence);
   const LandmarkSchedule schedule(character.landmarks,
                                   LandmarkSchedule::ParseStarts(options.landmark_schedule));
-  std::vector<int> frames;
-  const std::vector<int>& all = sequence.info().frames;
-  for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
-    frames.push_back(all[i]);
+  const std::vector<int> frames = SelectSequenceFrames(sequence, options.frames);
 
   // The run's record; a run folder made with other options is refused. A fresh run finds the
   // head's starting pose first (a resumed one reads it from the checkpoint's model).
@@ -104,12 +96,7 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
                         {"landmarks", sequence.LandmarksPath()},
                         {"regressed_dofs", regressed},
                         {"options", OptionsToJson(options)}};
-  const bool fresh = !std::filesystem::exists(checkpoint);
-  if (std::filesystem::exists(run_path)) {
-    const nlohmann::json before = ReadJsonFile(run_path);
-    if (before.value("options", nlohmann::json()) != run["options"])
-      throw Error(run_path + ": the run was made with other options; choose another --out");
-  }
+  const bool fresh = CheckRunRecord(options.out, run["options"]);
   std::vector<FrameObservations> observations;
   for (int frame : frames)
     observations.push_back(ReadFrameObservations(sequence, frame, character.landmarks));
