@@ -37,8 +37,23 @@ find_package(Torch REQUIRED)  # lib/learn only: each translation unit with torch
 set(DEEPCAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder")
 set(DEEPCAP_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "assimp-testmodels folder")
 
+# libFuzzer targets of the readers (tests/fuzz, scripts/fuzz.sh): every library built with ASan and
+# UBSan and coverage instrumentation; needs clang (Debian: clang-14, libfuzzer-14-dev).
+option(DEEPCAP_FUZZ "Build the readers' libFuzzer targets (clang, ASan, UBSan)" OFF)
+if(DEEPCAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DEEPCAP_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
+if(DEEPCAP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -31,6 +31,10 @@ int RunTrain();
 int RunInfer();
 int RunRender();
 int RunAdapt();
+int RunKey();
+int RunExport();
+int RunImport();
+int RunToEasyMocap();
 
 // The per-frame sparse Cholesky (SuiteSparse, OpenBLAS) runs faster on one thread than with
 // OpenMP threads spinning against each other on a small machine: one thread unless the user set

@@ -45,6 +45,16 @@ const Command kCommands[] = {
      "domain adaptation: fine-tune a PoseNet run on monocular test footage (single-view losses)"},
     {"render", RunRender,
      "the predicted mesh shaded over the input frames beside a second view (MP4 or PNGs)"},
+    {"key", RunKey,
+     "foreground masks from a sequence's images: chroma key (green screen) or background "
+     "subtraction (clean plates or the median of the frames)"},
+    {"import", RunImport,
+     "real multi-view footage (EasyMocap-style images or videos, OpenPose, intri/extri.yml) into a "
+     "sequence"},
+    {"to-easymocap", RunToEasyMocap,
+     "write a sequence as an EasyMocap-style folder (images, openpose, intri.yml, extri.yml)"},
+    {"export", RunExport,
+     "a prediction or ground truth as BVH, glTF (.glb) or OBJ/PLY meshes for animation tools"},
     {"build-graph", RunBuildGraph,
      "build a character's embedded deformation graph (--graph_mesh or --nodes), print statistics"},
 };

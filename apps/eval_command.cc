@@ -59,6 +59,9 @@ int RunEval() {
   for (const std::string& dir : dirs) {
     options.prediction = dir;
     reports.push_back(RunEvaluation(options));
+    const int num_frames = static_cast<int>(Sequence::Open(FLAGS_dataset).info().frames.size());
+    std::fprintf(stderr, "%s%s\n", dirs.size() > 1 ? (dir + ": ").c_str() : "",
+                 DescribeFrameCoverage(reports.back(), options, num_frames).c_str());
   }
   std::printf("%s", FormatReportTable(reports, labels).c_str());
   if (!FLAGS_csv.empty()) {

@@ -78,9 +78,13 @@ int RunMvbl() {
   options.log_solver = FLAGS_log_solver;
   if (!options.pose_stage && !options.deformation_stage)
     throw Error("--stages: expected pose, deform or pose,deform, found '" + FLAGS_stages + "'");
+  // The graph: --graph, else the sequence's own (sequence.json "graph"), else one built from the
+  // template.
+  const std::string graph_path = FLAGS_graph.empty() ? sequence.GraphPath() : FLAGS_graph;
   EmbeddedGraph graph;
-  if (!FLAGS_graph.empty()) {
-    graph = ReadEmbeddedGraphFor(FLAGS_graph, character);
+  if (!graph_path.empty()) {
+    graph = ReadEmbeddedGraphFor(graph_path, character);
+    if (FLAGS_graph.empty()) std::cerr << "mvbl: the sequence's graph " << graph_path << "\n";
   } else if (options.deformation_stage) {
     graph = BuildEmbeddedGraphFromTemplate(character.mesh, 500, character.vertex_rigidity, 0,
                                            LandmarkRestPositions(character));
@@ -97,7 +101,7 @@ int RunMvbl() {
   request.frames = ShardFrames(frames, ParseShard(FLAGS_shard));
   request.dataset = FLAGS_dataset;
   request.cameras = FLAGS_cameras;
-  request.graph = FLAGS_graph;
+  request.graph = graph_path;
   request.stages = FLAGS_stages;
   request.pose_iterations = FLAGS_pose_iterations;
   request.deformation_iterations = FLAGS_deformation_iterations;

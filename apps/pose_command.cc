@@ -17,7 +17,7 @@
 #include "io/bvh.h"
 #include "io/deformation_io.h"
 #include "io/graph_io.h"
-#include "io/mesh_io.h"
+#include "io/mesh_frames.h"
 #include "io/points_json.h"
 #include "io/skeletool_meshes.h"
 #include "io/skeletool_motion.h"
@@ -32,7 +32,9 @@ DEFINE_string(frames, "",
 DEFINE_string(joints_out, "", "write joint positions (JSON)");
 DEFINE_string(markers_out, "", "write marker positions (JSON)");
 DEFINE_string(landmarks_out, "", "write landmark positions (JSON)");
-DEFINE_string(graph, "", "embedded graph (deepcap build-graph) for the deformation layer");
+DEFINE_string(graph, "",
+              "embedded graph (deepcap build-graph) for the deformation layer; mvbl: default the "
+              "sequence's (sequence.json \"graph\"), else 500 nodes built from the template");
 DEFINE_string(deformation, "", "per-frame node rotations A and translations T (JSON)");
 DEFINE_string(mesh_out, "", "folder for one posed mesh per frame (<frame:06d>.obj or .ply)");
 DEFINE_string(mesh_format, "obj", "format of --mesh_out meshes: obj (keeps UVs) or ply");
@@ -91,8 +93,7 @@ int RunPose() {
     throw Error("--mesh_out/--meshes_out/--graph: meshes need --character");
   if (!FLAGS_deformation.empty() && FLAGS_graph.empty())
     throw Error("--deformation: expected --graph too (A and T act on graph nodes)");
-  if (FLAGS_mesh_format != "obj" && FLAGS_mesh_format != "ply")
-    throw Error("--mesh_format: expected obj or ply, found '" + FLAGS_mesh_format + "'");
+  const MeshFrameFormat mesh_format = ParseMeshFrameFormat(FLAGS_mesh_format, "--mesh_format");
   if (FLAGS_skinning != "dqs" && FLAGS_skinning != "lbs")
     throw Error("--skinning: expected dqs or lbs, found '" + FLAGS_skinning + "'");
   EmbeddedGraph graph;
@@ -104,7 +105,6 @@ int RunPose() {
     if (!FLAGS_deformation.empty())
       deformation = ReadDeformation(FLAGS_deformation, graph.NumNodes());
   }
-  if (!FLAGS_mesh_out.empty()) std::filesystem::create_directories(FLAGS_mesh_out);
   MeshSequence meshes;
   const SkinningMethod skinning =
       FLAGS_skinning == "dqs" ? SkinningMethod::kDualQuaternion : SkinningMethod::kLinearBlend;
@@ -131,23 +131,20 @@ int RunPose() {
         l.emplace_back(character->landmarks.landmarks[k].name, points[k]);
     }
     if (!want_meshes) continue;
-    Mesh posed = character->mesh;
     std::vector<double> node_euler, node_translation;  // a frame without an entry: undeformed
     if (const auto it = deformation.frames.find(id); it != deformation.frames.end()) {
       const NodeDeformation& d = it->second;
       node_euler.assign(d.euler.data(), d.euler.data() + d.euler.size());
       node_translation.assign(d.translation.data(), d.translation.data() + d.translation.size());
     }
-    posed.vertices = PosedSurface(*character, layer ? &*layer : nullptr, motion.frames[f],
-                                  Eigen::Vector3d::Zero(), node_euler, node_translation, skinning);
-    if (!FLAGS_mesh_out.empty()) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "%06d.%s", id, FLAGS_mesh_format.c_str());
-      WriteMesh((std::filesystem::path(FLAGS_mesh_out) / name).string(), posed);
-    }
+    std::vector<Eigen::Vector3d> posed =
+        PosedSurface(*character, layer ? &*layer : nullptr, motion.frames[f],
+                     Eigen::Vector3d::Zero(), node_euler, node_translation, skinning);
+    if (!FLAGS_mesh_out.empty())
+      WriteMeshFrame(FLAGS_mesh_out, id, mesh_format, character->mesh, posed);
     if (!FLAGS_meshes_out.empty()) {
       meshes.frame_ids.push_back(id);
-      meshes.frames.push_back(std::move(posed.vertices));
+      meshes.frames.push_back(std::move(posed));
     }
   }
   const double seconds =

@@ -1,5 +1,5 @@
 // deepcap synth --recipe=datasets/NAME.json [--split=test] [--character=PATH] [--motion=PATH]
-//               [--frames=a:b[:step]] [--cameras=N] [--seed=S] --out=SEQ
+//               [--retarget_map=FILE] [--frames=a:b[:step]] [--cameras=N] [--seed=S] --out=SEQ
 // Renders a synthetic multi-view studio sequence (lib/synth/synthesizer.h); resumable.
 #include <cstdio>
 #include <iostream>
@@ -18,6 +18,9 @@ DEFINE_string(
     "synth: number of cameras (default: the recipe's); mvbl: camera names, comma-separated");
 DEFINE_int64(seed, -1, "random seed (-1: the recipe's)");
 DEFINE_int32(threads, 0, "worker threads (0: all cores)");
+DEFINE_string(retarget_map, "",
+              "a BVH motion's joint map (datasets/retarget/*.json; default: the recipe's, else the "
+              "shipped map its joint names call for)");
 DECLARE_string(motion);
 DECLARE_string(frames);
 DECLARE_string(out);
@@ -32,6 +35,7 @@ int RunSynth() {
   options.frames = FLAGS_frames;
   options.character = FLAGS_character;
   options.motion = FLAGS_motion;
+  options.retarget_map = FLAGS_retarget_map;
   if (!FLAGS_cameras.empty()) {
     int count = 0;
     if (!ParseInt(FLAGS_cameras, &count) || count < 1)
@@ -53,6 +57,7 @@ int RunSynth() {
   report["camera_frames_per_second"] =
       stats.seconds > 0 ? stats.camera_frames / stats.seconds : 0.0;
   report["skinned_iou_loss_percent"] = stats.skinned_iou_loss_percent;
+  if (!stats.retarget_map.empty()) report["retarget_map"] = stats.retarget_map;
   std::printf("%s\n", report.dump(1).c_str());
   return 0;
 }

@@ -19,7 +19,7 @@ endfunction()
 deepcap_layer(core DEPS Eigen3::Eigen)
 deepcap_layer(model DEPS deepcap_core)
 deepcap_layer(io DEPS deepcap_model assimp::assimp nlohmann_json::nlohmann_json
-              opencv_core opencv_imgcodecs)
+              opencv_core opencv_imgcodecs opencv_videoio)
 deepcap_layer(layers DEPS deepcap_io Ceres::ceres)
 deepcap_layer(render DEPS deepcap_layers opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 deepcap_layer(losses DEPS deepcap_render Ceres::ceres)

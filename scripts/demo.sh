@@ -46,9 +46,8 @@ if [ -f "$ddc/ddc.character" ]; then
   rm -rf "$out/ddc_test"
   "$bin" synth --recipe=datasets/ddc_studio.json --split=test --frames=800:1000:10 \
     --out="$out/ddc_test"
-  "$bin" build-graph --character="$ddc/ddc.character" --graph_mesh="$ddc/ddc_graph.obj" \
-    --out="$out/ddc.graph" > /dev/null
-  "$bin" mvbl --dataset="$out/ddc_test" --graph="$out/ddc.graph" --out="$out/ddc_mvbl"
+  # The recipe's graph mesh is the sequence's graph (sequence.json "graph"): mvbl takes it.
+  "$bin" mvbl --dataset="$out/ddc_test" --out="$out/ddc_mvbl"
   mkdir -p "$out/ddc_skinned"
   "$bin" pose --character="$ddc/ddc.character" --motion="$out/ddc_test/gt/motion.motion" \
     --landmarks_out="$out/ddc_skinned/landmarks3d.json" \

@@ -1,5 +1,7 @@
 #include "core/frame_selection.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/string_list.h"
 #include "core/text_file.h"
@@ -14,7 +16,46 @@ int ParseIndex(const std::string& spec, const std::string& token) {
   return value;
 }
 
+std::string DescribeNumbers(const std::vector<int>& numbers) {
+  if (numbers.empty()) return "none";
+  const auto [lo, hi] = std::minmax_element(numbers.begin(), numbers.end());
+  return std::to_string(*lo) + ".." + std::to_string(*hi) + ", " + std::to_string(numbers.size()) +
+         " frames";
+}
+
 }  // namespace
+
+std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<int>& available,
+                                    const std::string& flag) {
+  if (spec.empty()) return available;
+  const auto fail = [&](const std::string& what) -> void {
+    throw Error(flag + " '" + spec + "': " + what + " (the frame numbers are " +
+                DescribeNumbers(available) + ")");
+  };
+  std::vector<int> selected;
+  if (spec.find(':') != std::string::npos) {
+    const std::vector<std::string> parts = SplitList(spec, ':', /*keep_empty=*/true);
+    if (parts.size() > 3) fail("expected a:b[:step]");
+    const int begin = parts[0].empty() ? 0 : ParseIndex(spec, parts[0]);
+    const bool open_end = parts[1].empty();
+    const int end = open_end ? 0 : ParseIndex(spec, parts[1]);
+    const int step = parts.size() == 3 ? ParseIndex(spec, parts[2]) : 1;
+    if (step <= 0) fail("expected a positive step");
+    if (!open_end && begin >= end) fail("expected a < b");
+    for (int n : available) {
+      if (n >= begin && (open_end || n < end) && (n - begin) % step == 0) selected.push_back(n);
+    }
+    if (selected.empty()) fail("selects no frame");
+    return selected;
+  }
+  for (const std::string& part : SplitList(spec, ',', /*keep_empty=*/true)) {
+    const int n = ParseIndex(spec, part);
+    if (std::find(available.begin(), available.end(), n) == available.end())
+      fail("frame " + part + " is not in the sequence");
+    selected.push_back(n);
+  }
+  return selected;
+}
 
 std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames) {
   std::vector<int> frames;

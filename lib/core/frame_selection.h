@@ -12,6 +12,14 @@ namespace deepcap {
 // spec is malformed or selects a frame outside the range.
 std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames);
 
+// Frame numbers (as file names and sequence.json use them) selected by `spec` among `available`
+// (sorted or not; the result keeps its order): "" all; "a:b[:step]" those n with a <= n < b and
+// (n - a) % step == 0 (b omitted: no upper bound); "n,m,..." those listed, each of which must be
+// available. Throws Error naming `flag`, the spec and the available range ("800..999, 200
+// frames") when nothing is selected or a listed number is missing.
+std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<int>& available,
+                                    const std::string& flag = "--frames");
+
 // A cluster array job's share of a frame list: the index-th (0-based) of count contiguous chunks.
 struct Shard {
   int index = 0;

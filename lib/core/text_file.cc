@@ -1,6 +1,7 @@
 #include "core/text_file.h"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -69,7 +70,16 @@ void TextFile::Fail(const std::string& expected, std::string_view found) const {
 
 double TextFile::ParseDouble(std::string_view token, const char* what) const {
   double value;
-  if (!deepcap::ParseDouble(token, &value)) Fail(std::string(what) + " (a number)", token);
+  if (!deepcap::ParseDouble(token, &value)) {
+    // "nan", "inf" and values beyond the double range (1e309) are numbers to from_chars but not
+    // to any format read here.
+    std::string_view digits = token;
+    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+    const char* end = digits.data() + digits.size();
+    const bool non_finite =
+        !digits.empty() && std::from_chars(digits.data(), end, value).ptr == end;
+    Fail(std::string(what) + (non_finite ? " (a finite number)" : " (a number)"), token);
+  }
   return value;
 }
 
@@ -83,7 +93,7 @@ bool ParseDouble(std::string_view token, double* value) {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   const char* end = token.data() + token.size();
   auto result = std::from_chars(token.data(), end, *value);
-  return !token.empty() && result.ec == std::errc() && result.ptr == end;
+  return !token.empty() && result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
 }
 
 bool ParseInt(std::string_view token, int* value) {

@@ -45,7 +45,9 @@ class TextFile {
   int line_number_ = 0;
 };
 
-// Number parsing without a file context; false when `token` is not entirely a number.
+// Number parsing without a file context; false when `token` is not entirely a number. ParseDouble
+// (and TextFile::ParseDouble) also refuse non-finite values: "nan", "inf", and 1e309 (out of
+// range).
 bool ParseDouble(std::string_view token, double* value);
 bool ParseInt(std::string_view token, int* value);
 

@@ -208,6 +208,31 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options) {
   return report;
 }
 
+std::string DescribeFrameCoverage(const EvaluationReport& report, const EvaluationOptions& options,
+                                  int num_frames) {
+  const int pose = static_cast<int>(report.pose.size());
+  const int surface = static_cast<int>(report.surface.size());
+  std::string line = "eval: scored " + std::to_string(pose) + " of " + std::to_string(num_frames) +
+                     " frames for pose (every " + std::to_string(options.pose_every) + ")";
+  if (options.surface_every == 0) {
+    line += ", none for the surface (--surface_every=0)";
+  } else if (!report.surface_summary) {
+    line += ", none for the surface (the prediction has no meshes.meshes)";
+  } else {
+    line += " and " + std::to_string(surface) + " for the surface (every " +
+            std::to_string(options.surface_every) + ")";
+  }
+  const bool few_pose = options.pose_every > 1 && pose < 10 && pose < num_frames;
+  const bool few_surface =
+      report.surface_summary && options.surface_every > 1 && surface < 5 && surface < num_frames;
+  if (few_pose || few_surface) {
+    line += "; to score every frame pass";
+    if (few_pose) line += " --pose_every=1";
+    if (few_surface) line += " --surface_every=1";
+  }
+  return line;
+}
+
 nlohmann::json ReportToJson(const EvaluationReport& report) {
   nlohmann::json j;
   j["GLE_mm"] = NumberOrNull(report.pose_summary.gle_mm);

@@ -42,6 +42,12 @@ struct EvaluationReport {
 // needs or holds non-finite values.
 EvaluationReport RunEvaluation(const EvaluationOptions& options);
 
+// One line for stderr: how many of the sequence's `num_frames` frames the report scored for pose
+// and surface and with which steps; when a step leaves fewer than 10 pose or 5 surface frames, it
+// says which flags score every frame.
+std::string DescribeFrameCoverage(const EvaluationReport& report, const EvaluationOptions& options,
+                                  int num_frames);
+
 // {"GLE_mm","PCK3D","AUC","MPJPE_PA_mm","AMVIoU","RVIoU","SVIoU","frames_pose","frames_surface",
 //  "joint_set","input_camera","accel_error_mm","accel_mm","accel_gt_mm","frames_accel"}; absent
 // or undefined values are null.

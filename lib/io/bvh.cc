@@ -254,11 +254,12 @@ Bvh ReadBvh(const std::string& path, const BvhOptions& options) {
   bvh.motion.fps = 1.0 / frame_time;
   bvh.motion.frames.reserve(num_frames);
   std::vector<std::string_view> tokens;
+  const std::string declared = "'Frames: " + std::to_string(num_frames) + "'";
   for (int f = 0; f < num_frames; ++f) {
     if (!file.NextTokens(&tokens)) {
-      ThrowFileError(
-          path, file.line_number() + 1,
-          std::to_string(num_frames) + " frames (Frames:), file ends after " + std::to_string(f));
+      ThrowFileError(path, file.line_number() + 1,
+                     std::to_string(num_frames) + " frame rows (" + declared + ")",
+                     std::to_string(f) + " rows, then the end of the file");
     }
     if (tokens.size() != num_channels) {
       file.Fail(std::to_string(num_channels) + " channel values in frame " + std::to_string(f),
@@ -270,15 +271,20 @@ Bvh ReadBvh(const std::string& path, const BvhOptions& options) {
     bvh.motion.frames.push_back(std::move(dofs));
     bvh.motion.frame_ids.push_back(f);
   }
+  int first_extra_line = 0, extra = 0;
   while (file.NextTokens(&tokens)) {
-    if (!options.allow_extra_frames)
-      file.Fail("no more than " + std::to_string(num_frames) + " frames (Frames:)", tokens[0]);
-    if (tokens.size() != num_channels) {
+    if (extra++ == 0) first_extra_line = file.line_number();
+    if (extra <= options.max_extra_frames && tokens.size() != num_channels) {
       file.Fail(std::to_string(num_channels) + " channel values in an extra frame line",
                 std::to_string(tokens.size()) + " values");
     }
-    ++bvh.extra_frame_lines;
   }
+  if (extra > std::max(options.max_extra_frames, 0)) {
+    ThrowFileError(path, first_extra_line,
+                   std::to_string(num_frames) + " frame rows (" + declared + ")",
+                   std::to_string(num_frames + extra) + " rows");
+  }
+  bvh.extra_frame_lines = extra;
   return bvh;
 }
 

@@ -15,11 +15,12 @@ struct BvhOptions {
   // Millimetres per BVH unit; 0 guesses from the skeleton's height (CMU conversions use
   // 1/0.45 inch = 56.444 mm).
   double mm_per_unit = 0.0;
-  // Frame lines after the `Frames:` count are ignored (counted in Bvh::extra_frame_lines) when
-  // true, an error when false. Real exporters write one too many (assimp's Boxing_Toes.bvh
-  // declares 3069 and has 3070); assimp also reads only the declared count. Fewer lines than
-  // declared are always an error.
-  bool allow_extra_frames = true;
+  // How many frame lines after the `Frames:` count are ignored (counted in
+  // Bvh::extra_frame_lines); more is an Error naming the file, the first line past the count,
+  // 'Frames: N' and the rows found. One by default: real exporters write one too many (assimp's
+  // Boxing_Toes.bvh declares 3069 and has 3070; assimp also reads only the declared count).
+  // Fewer lines than declared are always an error.
+  int max_extra_frames = 1;
 };
 
 constexpr double kCmuMillimetresPerUnit = 25.4 / 0.45;
@@ -34,7 +35,8 @@ struct Bvh {
   int extra_frame_lines = 0;                 // frame lines after the declared count, ignored
 };
 
-// Reads a BVH file; throws Error "FILE:LINE: expected ..." on malformed input.
+// Reads a BVH file; throws Error "FILE:LINE: expected ..." on malformed input (non-finite
+// numbers included).
 Bvh ReadBvh(const std::string& path, const BvhOptions& options = {});
 
 // The unit (mm per BVH unit) that makes a rest skeleton whose bounding box is

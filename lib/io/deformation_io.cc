@@ -39,7 +39,7 @@ void AppendArray(const Eigen::VectorXd& v, std::string* out) {
 }  // namespace
 
 DeformationSequence ParseDeformation(const std::string& name, const std::string& contents,
-                                     int expected_nodes) {
+                                     int expected_nodes) try {
   const nlohmann::json json = ParseJson(name, contents);
   if (!json.is_object() || json.value("format", "") != kFormat)
     throw Error(name + ": expected \"format\": \"" + kFormat + "\"");
@@ -55,7 +55,7 @@ DeformationSequence ParseDeformation(const std::string& name, const std::string&
   for (const auto& [key, frame] : json["frames"].items()) {
     int index;
     if (!ParseInt(key, &index))
-      throw Error(name + ": expected an integer frame key, found '" + key + "'");
+      throw Error(name + ": expected an integer frame key, found '" + PrintableExcerpt(key) + "'");
     const std::string where = name + ": frame " + key;
     if (!frame.is_object()) throw Error(where + ": expected an object");
     NodeDeformation& d = sequence.frames[index];
@@ -63,6 +63,8 @@ DeformationSequence ParseDeformation(const std::string& name, const std::string&
     d.translation = ReadArray(frame, "T", sequence.num_nodes, where);
   }
   return sequence;
+} catch (const nlohmann::json::exception& e) {
+  ThrowJsonValueError(name, e);
 }
 
 DeformationSequence ReadDeformation(const std::string& path, int expected_nodes) {

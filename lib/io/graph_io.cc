@@ -25,11 +25,7 @@ class GraphJsonReader {
                          const Json* found = nullptr) const {
     std::string message =
         name_ + ": " + (where.empty() ? "" : where + ": ") + "expected " + expected;
-    if (found) {
-      std::string text = found->dump();
-      if (text.size() > 60) text = text.substr(0, 60) + "...";
-      message += ", found '" + text + "'";
-    }
+    if (found) message += ", found '" + DescribeJson(*found) + "'";
     throw Error(message);
   }
 
@@ -107,7 +103,7 @@ void WriteEmbeddedGraph(const std::string& path, const EmbeddedGraph& graph) {
 }
 
 EmbeddedGraph ParseEmbeddedGraph(const std::string& name, const std::string& contents,
-                                 int expected_template_vertices) {
+                                 int expected_template_vertices) try {
   const Json json = ParseJson(name, contents);
   const GraphJsonReader r(name);
   if (!json.is_object()) r.Fail("", "a JSON object");
@@ -190,6 +186,8 @@ EmbeddedGraph ParseEmbeddedGraph(const std::string& name, const std::string& con
   }
   graph.Validate(name);
   return graph;
+} catch (const nlohmann::json::exception& e) {
+  ThrowJsonValueError(name, e);
 }
 
 EmbeddedGraph ReadEmbeddedGraph(const std::string& path, int expected_template_vertices) {

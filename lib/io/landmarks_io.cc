@@ -18,7 +18,7 @@ Eigen::Vector3d ReadVector3(const nlohmann::json& o, const std::string& where, c
 }  // namespace
 
 LandmarkSet ParseLandmarks(const std::string& name, const std::string& contents,
-                           const Skeleton& skeleton, const Eigen::VectorXd* rest_dofs) {
+                           const Skeleton& skeleton, const Eigen::VectorXd* rest_dofs) try {
   std::vector<RigidTransformd> rest_pose;
   if (rest_dofs) ComputeWorldFromJoint(skeleton, rest_dofs->data(), &rest_pose);
   const nlohmann::json json = ParseJson(name, contents);
@@ -32,23 +32,24 @@ LandmarkSet ParseLandmarks(const std::string& name, const std::string& contents,
       throw Error(where + ": expected an object with a \"name\"");
     Landmark landmark;
     landmark.name = entry["name"].get<std::string>();
-    if (set.Find(landmark.name) >= 0)
-      throw Error(where + ": duplicate name '" + landmark.name + "'");
+    // Names from the file go into messages bounded and printable.
+    const std::string shown = PrintableExcerpt(landmark.name);
+    if (set.Find(landmark.name) >= 0) throw Error(where + ": duplicate name '" + shown + "'");
     if (entry.contains("marker")) {
       const std::string marker = entry["marker"].get<std::string>();
       landmark.marker = skeleton.FindMarker(marker);
       if (landmark.marker < 0)
-        throw Error(where + " (" + landmark.name + "): unknown marker '" + marker + "'");
+        throw Error(where + " (" + shown + "): unknown marker '" + PrintableExcerpt(marker) + "'");
       landmark.joint = skeleton.markers[landmark.marker].joint;
     } else if (entry.contains("joint")) {
       const std::string joint = entry["joint"].get<std::string>();
       landmark.joint = skeleton.FindJoint(joint);
       if (landmark.joint < 0)
-        throw Error(where + " (" + landmark.name + "): unknown joint '" + joint + "'");
+        throw Error(where + " (" + shown + "): unknown joint '" + PrintableExcerpt(joint) + "'");
     } else {
-      throw Error(where + " (" + landmark.name + "): expected \"joint\" or \"marker\"");
+      throw Error(where + " (" + shown + "): expected \"joint\" or \"marker\"");
     }
-    const std::string what = where + " (" + landmark.name + ")";
+    const std::string what = where + " (" + shown + ")";
     if (entry.contains("offset")) landmark.offset = ReadVector3(entry["offset"], what, "offset");
     if (entry.contains("rest_position")) {
       if (!rest_dofs) throw Error(what + ": \"rest_position\" needs the character's rest pose");
@@ -59,16 +60,17 @@ LandmarkSet ParseLandmarks(const std::string& name, const std::string& contents,
     }
     if (entry.contains("openpose") && !entry["openpose"].is_null()) {
       if (!entry["openpose"].is_number_integer())
-        throw Error(where + " (" + landmark.name +
-                    "): expected \"openpose\": BODY_25 index or null");
+        throw Error(what + ": expected \"openpose\": BODY_25 index or null");
       landmark.openpose_index = entry["openpose"].get<int>();
       if (landmark.openpose_index < 0 || landmark.openpose_index >= 25)
-        throw Error(where + " (" + landmark.name + "): openpose index out of [0, 24]");
+        throw Error(what + ": openpose index out of [0, 24]");
     }
     landmark.in_eval14 = entry.value("eval14", false);
     set.landmarks.push_back(landmark);
   }
   return set;
+} catch (const nlohmann::json::exception& e) {
+  ThrowJsonValueError(name, e);
 }
 
 LandmarkSet ReadLandmarks(const std::string& path, const Skeleton& skeleton,

@@ -1,5 +1,7 @@
 #include "io/opencv_cameras.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <opencv2/core.hpp>
@@ -7,15 +9,32 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/rotation.h"
+#include "core/text_file.h"
 
 namespace deepcap {
 namespace {
 
 cv::FileStorage OpenForReading(const std::string& path) {
+  // Camera files are ASCII text. Other bytes are refused before OpenCV 4.6's YAML parser sees
+  // them: fuzzing found 200-byte inputs with control and high bytes on which it never returns.
+  const std::string text = ReadFileToString(path);
+  int line = 1;
+  for (const char c : text) {
+    const unsigned char byte = static_cast<unsigned char>(c);
+    if (byte == '\n') ++line;
+    if ((byte < 0x20 && byte != '\n' && byte != '\r' && byte != '\t') || byte >= 0x7f) {
+      char found[16];
+      std::snprintf(found, sizeof(found), "byte 0x%02X", byte);
+      ThrowFileError(path, line, "an ASCII text file (OpenCV FileStorage YAML)", found);
+    }
+  }
   cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
+    ThrowFileError(path, 0, "an OpenCV FileStorage YAML file", e.err);
+  } catch (const std::exception& e) {
+    // OpenCV 4.6's parser lets std::length_error out of some malformed files (found by fuzzing).
     ThrowFileError(path, 0, "an OpenCV FileStorage YAML file", e.what());
   }
   if (!fs.isOpened()) throw Error(path + ": cannot open file for reading");
@@ -44,6 +63,23 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std
                    int min_count, int max_count) {
   const cv::FileNode node = fs[key];
   if (node.empty()) ThrowFileError(path, 0, "key '" + key + "'");
+  // Checked before OpenCV reads it: its reader allocates rows x cols as written (fuzzing found a
+  // 48 GB allocation from a 30-byte header).
+  if (!node.isMap()) {
+    ThrowFileError(path, 0, "key '" + key + "' as an opencv-matrix (rows, cols, dt, data)");
+  }
+  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+  const auto small_int = [&](const cv::FileNode& n) {
+    return n.isInt() && static_cast<int>(n) >= 1 && static_cast<int>(n) <= max_count;
+  };
+  if (!small_int(rows) || !small_int(cols) || !data.isSeq() ||
+      static_cast<int>(rows) * static_cast<int>(cols) != static_cast<int>(data.size())) {
+    ThrowFileError(path, 0,
+                   "key '" + key +
+                       "' as an opencv-matrix (rows, cols, dt, data of rows x cols "
+                       "values, at most " +
+                       std::to_string(max_count) + ")");
+  }
   cv::Mat m;
   try {
     node >> m;
@@ -65,19 +101,64 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std
 
 void WriteMatrix(cv::FileStorage& fs, const std::string& key, const cv::Mat& m) { fs << key << m; }
 
+Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, double mm_per_unit);
+
 }  // namespace
 
 Rig ReadOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                       double mm_per_unit) {
+  // OpenCV's FileNode asserts by throwing cv::Exception (a key looked up in a list, a wrong node
+  // type); any that the checks below do not anticipate still becomes a one-line Error.
+  try {
+    return ReadCameras(intri_path, extri_path, mm_per_unit);
+  } catch (const cv::Exception& e) {
+    ThrowFileError(intri_path + " or " + extri_path, 0, "OpenCV FileStorage camera files", e.err);
+  }
+}
+
+namespace {
+
+Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, double mm_per_unit) {
   cv::FileStorage intri = OpenForReading(intri_path);
   cv::FileStorage extri = OpenForReading(extri_path);
-  std::vector<std::string> names = ReadNames(intri);
-  const std::string* names_file = &intri_path;
-  if (names.empty()) {
-    names = ReadNames(extri);
-    names_file = &extri_path;
+  const std::vector<std::string> intri_names = ReadNames(intri);
+  const std::vector<std::string> extri_names = ReadNames(extri);
+  if (intri_names.empty() && extri_names.empty()) {
+    ThrowFileError(intri_path, 0, "key 'names' with a sequence of camera names");
   }
-  if (names.empty()) ThrowFileError(intri_path, 0, "key 'names' with a sequence of camera names");
+  // Real calibrations list more cameras in one file than the other (a public EasyMocap one has
+  // 32 intrinsics and 11 extrinsics): keep the cameras both name, in intri's order, and say
+  // which were dropped.
+  std::vector<std::string> names;
+  std::string dropped;
+  const std::vector<std::string>& primary = intri_names.empty() ? extri_names : intri_names;
+  const std::vector<std::string>& other = intri_names.empty() ? intri_names : extri_names;
+  const std::string* names_file = intri_names.empty() ? &extri_path : &intri_path;
+  for (const std::string& name : primary) {
+    if (name.empty()) ThrowFileError(*names_file, 0, "camera names (strings) under 'names'");
+    if (other.empty() || std::find(other.begin(), other.end(), name) != other.end()) {
+      names.push_back(name);
+    } else {
+      dropped += (dropped.empty() ? "" : " ") + name;
+    }
+  }
+  if (!dropped.empty()) {
+    std::cerr << (intri_names.empty() ? extri_path : intri_path) << ": warning: dropping cameras "
+              << "without " << (intri_names.empty() ? "intrinsics" : "extrinsics") << " in "
+              << (intri_names.empty() ? intri_path : extri_path) << ": " << dropped << "\n";
+  }
+  std::string unmatched;  // in the other file only
+  for (const std::string& name : other) {
+    if (std::find(primary.begin(), primary.end(), name) == primary.end())
+      unmatched += (unmatched.empty() ? "" : " ") + name;
+  }
+  if (!unmatched.empty()) {
+    std::cerr << extri_path << ": warning: dropping cameras without intrinsics in " << intri_path
+              << ": " << unmatched << "\n";
+  }
+  if (names.empty()) {
+    ThrowFileError(extri_path, 0, "at least one camera named in both " + intri_path + " and it");
+  }
   Rig rig;
   for (const std::string& name : names) {
     if (name.empty()) ThrowFileError(*names_file, 0, "camera names (strings) under 'names'");
@@ -87,19 +168,29 @@ Rig ReadOpenCvCameras(const std::string& intri_path, const std::string& extri_pa
     Eigen::Matrix3d k_eigen;
     for (int i = 0; i < 9; ++i) k_eigen(i / 3, i % 3) = k.at<double>(i);
     camera.SetK(k_eigen);
-    // dist = k1 k2 p1 p2 [k3 ...]: the camera model keeps k1, k2; the rest is dropped with a
-    // warning (EasyMocap calibrations usually have them near zero).
+    // dist = k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4 [tx ty]]]], OpenCV's order. The thin-prism
+    // and tilt terms are outside the camera model: refused when non-zero.
     if (!intri["dist_" + name].empty()) {
-      const cv::Mat dist = ReadMatrix(intri, intri_path, "dist_" + name, 2, 14);
-      camera.k1 = dist.at<double>(0);
-      camera.k2 = dist.at<double>(1);
-      for (int i = 2; i < dist.cols; ++i) {
-        if (dist.at<double>(i) != 0.0) {
-          std::cerr << intri_path << ": warning: camera '" << name
-                    << "': ignoring distortion beyond k1, k2 (p1 p2 k3 ...)\n";
-          break;
+      const cv::Mat dist = ReadMatrix(intri, intri_path, "dist_" + name, 4, 14);
+      const int count = dist.cols;
+      if (count != 4 && count != 5 && count != 8 && count != 12 && count != 14) {
+        ThrowFileError(intri_path, 0, "'dist_" + name + "' with 4, 5, 8, 12 or 14 values",
+                       std::to_string(count) + " values");
+      }
+      std::vector<double> c(8, 0.0);
+      for (int i = 0; i < dist.cols; ++i) {
+        const double v = dist.at<double>(i);
+        if (!std::isfinite(v)) {
+          ThrowFileError(intri_path, 0, "finite distortion coefficients in 'dist_" + name + "'");
+        }
+        if (i < 8) {
+          c[i] = v;
+        } else if (v != 0.0) {
+          ThrowFileError(intri_path, 0,
+                         "'dist_" + name + "' without thin-prism or tilt terms (values 9-14)");
         }
       }
+      camera.SetDistortionCoefficients(c);
     }
     const cv::FileNode h = intri["H_" + name], w = intri["W_" + name];
     if (h.isInt() || h.isReal()) camera.height = static_cast<int>(static_cast<double>(h));
@@ -126,6 +217,8 @@ Rig ReadOpenCvCameras(const std::string& intri_path, const std::string& extri_pa
   return rig;
 }
 
+}  // namespace
+
 void WriteOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                         const Rig& rig, double mm_per_unit) {
   // TemporaryPathFor keeps the .yml extension, which FileStorage uses to pick YAML.
@@ -143,7 +236,11 @@ void WriteOpenCvCameras(const std::string& intri_path, const std::string& extri_
       const Eigen::Matrix3d k_eigen = camera.K();
       for (int i = 0; i < 9; ++i) k.at<double>(i) = k_eigen(i / 3, i % 3);
       WriteMatrix(intri, "K_" + camera.name, k);
-      cv::Mat dist = (cv::Mat_<double>(1, 5) << camera.k1, camera.k2, 0.0, 0.0, 0.0);
+      // 5 values (EasyMocap's usual) unless the rational terms are set.
+      std::vector<double> c = camera.DistortionCoefficients();
+      if (camera.k4 == 0 && camera.k5 == 0 && camera.k6 == 0) c.resize(5);
+      cv::Mat dist(c, true);
+      dist = dist.reshape(1, 1);
       WriteMatrix(intri, "dist_" + camera.name, dist);
       if (camera.width > 0 && camera.height > 0) {
         intri << "H_" + camera.name << camera.height;

@@ -9,14 +9,15 @@
 
 namespace deepcap {
 
-// Reads the cameras listed under "names" (intri.yml, else extri.yml). dist_<cam> is k1 k2 p1 p2
-// [k3 ...]: Camera keeps k1, k2 and the rest is ignored with a warning on stderr when non-zero.
+// Reads the cameras that both files list under "names" (one file without "names" lists all), in
+// intri.yml's order; the others are named in a warning on stderr. dist_<cam> is OpenCV's
+// k1 k2 p1 p2 [k3 [k4 k5 k6 [s1..s4 [tx ty]]]]; non-zero thin-prism or tilt terms are an Error.
 // H_<cam>/W_<cam> (optional) give the image size. Rot_<cam> is used when present, else the
 // Rodrigues vector R_<cam>. A missing key throws Error "FILE: expected key 'K_<cam>'".
 Rig ReadOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                       double mm_per_unit = 1000.0);
-// Writes both files (names, K, dist = k1 k2 0 0 0, H/W when known; R Rodrigues, Rot, T) through
-// temporary .yml files renamed on success.
+// Writes both files (names, K, dist = k1 k2 p1 p2 k3 [k4 k5 k6], H/W when known; R Rodrigues, Rot,
+// T) through temporary .yml files renamed on success.
 void WriteOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                         const Rig& rig, double mm_per_unit = 1000.0);
 

@@ -1,5 +1,6 @@
 #include "io/openpose.h"
 
+#include <cmath>
 #include <limits>
 
 #include "core/error.h"
@@ -19,14 +20,14 @@ int ParsePersonId(const std::string& name, const json& value, const std::string&
     id = &value[0];
   }
   if (!id->is_number_integer())
-    ThrowFileError(name, 0, where + " as an integer or [integer]", value.dump());
+    ThrowFileError(name, 0, where + " as an integer or [integer]", DescribeJson(value));
   return id->get<int>();
 }
 
 }  // namespace
 
 std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
-                                               const std::string& contents) {
+                                               const std::string& contents) try {
   const json root = ParseJson(name, contents);
   if (!root.is_object() || !root.contains("people") || !root["people"].is_array())
     ThrowFileError(name, 0, "an object with a \"people\" array");
@@ -35,7 +36,7 @@ std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string where = "people[" + std::to_string(i) + "]";
     const json& entry = list[i];
-    if (!entry.is_object()) ThrowFileError(name, 0, where + " as an object", entry.dump());
+    if (!entry.is_object()) ThrowFileError(name, 0, where + " as an object", DescribeJson(entry));
     PersonKeypoints person;
     if (entry.contains("person_id"))
       person.person_id = ParsePersonId(name, entry["person_id"], where + ".person_id");
@@ -43,18 +44,31 @@ std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
     if (!entry.contains("pose_keypoints_2d")) ThrowFileError(name, 0, key);
     const json& flat = entry["pose_keypoints_2d"];
     if (!flat.is_array() || flat.size() != 3 * kBody25Count) {
-      ThrowFileError(name, 0, key + " with " + std::to_string(3 * kBody25Count) + " numbers",
-                     flat.is_array() ? std::to_string(flat.size()) + " values" : flat.dump());
+      ThrowFileError(
+          name, 0, key + " with " + std::to_string(3 * kBody25Count) + " numbers",
+          flat.is_array() ? std::to_string(flat.size()) + " values" : DescribeJson(flat));
     }
     person.keypoints.resize(kBody25Count);
     for (int k = 0; k < 3 * kBody25Count; ++k) {
       if (!flat[k].is_number())
-        ThrowFileError(name, 0, key + "[" + std::to_string(k) + "] as a number", flat[k].dump());
+        ThrowFileError(name, 0, key + "[" + std::to_string(k) + "] as a number",
+                       DescribeJson(flat[k]));
       person.keypoints[k / 3][k % 3] = flat[k].get<double>();
+    }
+    for (Eigen::Vector3d& keypoint : person.keypoints) {
+      // Degenerate detector output counts as no detection (see the header), so fits go on.
+      if (!(std::abs(keypoint[0]) <= kMaxKeypointPixels &&
+            std::abs(keypoint[1]) <= kMaxKeypointPixels)) {
+        keypoint = Eigen::Vector3d::Zero();
+      } else if (!(keypoint[2] >= 0)) {
+        keypoint[2] = 0;
+      }
     }
     people.push_back(std::move(person));
   }
   return people;
+} catch (const nlohmann::json::exception& e) {
+  ThrowJsonValueError(name, e);
 }
 
 std::vector<PersonKeypoints> ReadOpenPoseJson(const std::string& path) {

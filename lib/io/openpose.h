@@ -14,8 +14,14 @@ struct PersonKeypoints {
   std::vector<Eigen::Vector3d> keypoints;  // (x px, y px, confidence), kBody25Count entries
 };
 
+// Keypoints beyond this many pixels from the image origin are no detection.
+constexpr double kMaxKeypointPixels = 1e7;
+
 // Throws Error naming the file and people[i] / key on a wrong length or a non-number, and the
-// file and line on invalid JSON.
+// file and line on invalid JSON (a number beyond the double range, 1e309, included). Degenerate
+// values that a detector can emit are read as missing detections, so that fits of degenerate
+// footage go on (the keypoint simply carries no weight): a keypoint with |x| or |y| >
+// kMaxKeypointPixels (e.g. -1e308) is read as (0, 0, 0), and a negative confidence as 0.
 std::vector<PersonKeypoints> ReadOpenPoseJson(const std::string& path);
 std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
                                                const std::string& contents);

@@ -33,7 +33,8 @@ std::string FramePath(const std::string& dir, const char* folder, const std::str
   return (fs::path(dir) / folder / camera / name).string();
 }
 
-std::string Quoted(const std::string& s) { return nlohmann::json(s).dump(); }
+// A name from the file, quoted for an error message (bounded and printable).
+std::string Quoted(const std::string& s) { return DescribeJson(nlohmann::json(s)); }
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
@@ -85,12 +86,12 @@ std::string ResolvePath(const std::string& dir, const std::string& path) {
 
 }  // namespace
 
-SequenceInfo ParseSequenceInfo(const std::string& name, const std::string& contents) {
+SequenceInfo ParseSequenceInfo(const std::string& name, const std::string& contents) try {
   const nlohmann::json json = ParseJson(name, contents);
   if (!json.is_object()) throw Error(name + ": expected a JSON object (a sequence.json)");
   if (!json.contains("format") || json["format"] != kFormat)
     throw Error(name + ": expected \"format\": \"" + kFormat + "\", found " +
-                (json.contains("format") ? json["format"].dump() : std::string("none")));
+                (json.contains("format") ? DescribeJson(json["format"]) : std::string("none")));
   SequenceInfo info;
   const auto string_key = [&](const char* key, bool nullable) -> std::string {
     if (!json.contains(key) || json[key].is_null()) {
@@ -99,11 +100,12 @@ SequenceInfo ParseSequenceInfo(const std::string& name, const std::string& conte
     }
     if (!json[key].is_string())
       throw Error(name + ": expected \"" + key + "\": a string" + (nullable ? " or null" : "") +
-                  ", found " + json[key].dump());
+                  ", found " + DescribeJson(json[key]));
     return json[key].get<std::string>();
   };
   info.character = string_key("character", false);
   info.landmarks = string_key("landmarks", true);
+  info.graph = string_key("graph", true);
   if (!json.contains("fps") || !json["fps"].is_number())
     throw Error(name + ": expected \"fps\": a number");
   info.fps = json["fps"].get<double>();
@@ -115,7 +117,7 @@ SequenceInfo ParseSequenceInfo(const std::string& name, const std::string& conte
     if (!f.is_number_integer() || f.get<std::int64_t>() > INT32_MAX ||
         f.get<std::int64_t>() < INT32_MIN)
       throw Error(name + ": \"frames\"[" + std::to_string(i) + "]: expected an integer, found " +
-                  f.dump());
+                  DescribeJson(f));
     info.frames.push_back(f.get<int>());
   }
   if (!json.contains("cameras") || !json["cameras"].is_array())
@@ -124,22 +126,24 @@ SequenceInfo ParseSequenceInfo(const std::string& name, const std::string& conte
     const nlohmann::json& c = json["cameras"][i];
     if (!c.is_string())
       throw Error(name + ": \"cameras\"[" + std::to_string(i) + "]: expected a string, found " +
-                  c.dump());
+                  DescribeJson(c));
     info.cameras.push_back(c.get<std::string>());
   }
   if (json.contains("units")) {
     if (!json["units"].is_string())
-      throw Error(name + ": expected \"units\": \"mm\", found " + json["units"].dump());
+      throw Error(name + ": expected \"units\": \"mm\", found " + DescribeJson(json["units"]));
     info.units = json["units"].get<std::string>();
   }
   if (json.contains("recipe")) info.recipe = json["recipe"];
   if (json.contains("seed") && !json["seed"].is_null()) {
     if (!json["seed"].is_number_integer())
-      throw Error(name + ": expected \"seed\": an integer, found " + json["seed"].dump());
+      throw Error(name + ": expected \"seed\": an integer, found " + DescribeJson(json["seed"]));
     info.seed = json["seed"].get<std::int64_t>();
   }
   Validate(name, info);
   return info;
+} catch (const nlohmann::json::exception& e) {
+  ThrowJsonValueError(name, e);
 }
 
 SequenceInfo ReadSequenceInfo(const std::string& path) {
@@ -156,6 +160,7 @@ void WriteSequenceInfo(const std::string& path, const SequenceInfo& info) {
   json["character"] = info.character;
   json["landmarks"] =
       info.landmarks.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(info.landmarks);
+  if (!info.graph.empty()) json["graph"] = info.graph;
   json["fps"] = info.fps;
   json["frames"] = info.frames;
   json["cameras"] = info.cameras;
@@ -216,6 +221,7 @@ Sequence Sequence::Open(const std::string& dir, const std::vector<std::string>& 
 
 std::string Sequence::CharacterPath() const { return ResolvePath(dir_, info_.character); }
 std::string Sequence::LandmarksPath() const { return ResolvePath(dir_, info_.landmarks); }
+std::string Sequence::GraphPath() const { return ResolvePath(dir_, info_.graph); }
 
 const std::string& Sequence::CameraName(int camera) const {
   if (camera < 0 || camera >= rig_.Size())
@@ -313,9 +319,26 @@ MeshSequence Sequence::ReadGroundTruthMeshes(int expected_vertices) const {
   return ReadSkeletoolMeshes(GroundTruthMeshesPath(), expected_vertices);
 }
 
-void CreateSequenceLayout(const std::string& dir, const SequenceInfo& info, const Rig& rig,
+std::string PathForSequence(const std::string& dir, const std::string& path) {
+  if (path.empty()) return path;
+  const fs::path target = fs::absolute(path).lexically_normal();
+  const fs::path base = fs::absolute(dir).lexically_normal();
+  const auto first = [](const fs::path& p) {
+    auto it = p.begin();
+    if (it != p.end() && p.has_root_directory()) ++it;
+    return it == p.end() ? fs::path() : *it;
+  };
+  if (first(target).empty() || first(target) != first(base)) return target.string();
+  return target.lexically_relative(base).string();
+}
+
+void CreateSequenceLayout(const std::string& dir, const SequenceInfo& original, const Rig& rig,
                           bool with_ground_truth) {
   const std::string info_path = sequence_layout::InfoPath(dir);
+  SequenceInfo info = original;
+  for (std::string* path : {&info.character, &info.landmarks, &info.graph}) {
+    if (fs::path(*path).is_absolute()) *path = PathForSequence(dir, *path);
+  }
   Validate(info_path, info);
   Rig ordered;
   for (const std::string& name : info.cameras) {

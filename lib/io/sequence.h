@@ -27,6 +27,9 @@ namespace deepcap {
 struct SequenceInfo {
   std::string character;  // .character path, relative to the sequence folder or absolute
   std::string landmarks;  // landmark file, same rule; empty = null (the character's default)
+  // The embedded graph of the character (a graph.json of `build-graph`), same rule; empty = null
+  // (mvbl then builds one from the template).
+  std::string graph;
   double fps = 25.0;
   std::vector<int> frames;           // frame numbers (non-negative, distinct), in capture order
   std::vector<std::string> cameras;  // camera names (distinct), the rig's order
@@ -75,9 +78,10 @@ class Sequence {
   const Rig& rig() const { return rig_; }
   int NumCameras() const { return rig_.Size(); }
 
-  // info's character and landmarks paths resolved against dir (landmarks: "" when null).
+  // info's character, landmarks and graph paths resolved against dir ("" when null).
   std::string CharacterPath() const;
   std::string LandmarksPath() const;
+  std::string GraphPath() const;
 
   std::string ImagePath(int camera, int frame) const;
   std::string MaskPath(int camera, int frame) const;
@@ -116,10 +120,17 @@ class Sequence {
   Rig rig_;
 };
 
+// `path` (absolute, or relative to the working folder) as sequence.json of folder `dir` holds it:
+// relative to dir when the two share their first folder below the root (a project tree moved or
+// copied as a whole keeps working: /work/seq and /work/shared/x give "../shared/x"), else
+// absolute (/usr/share/... from /work/...). "" stays "".
+std::string PathForSequence(const std::string& dir, const std::string& path);
+
 // Creates dir, its images/, masks/ and keypoints/ folders (one sub-folder per info camera) and gt/
 // when `with_ground_truth`, then writes calibration.calibration (the rig's cameras in info order;
 // every info camera must be in the rig) and sequence.json last, each atomically, so a folder with
-// a sequence.json has a complete calibration.
+// a sequence.json has a complete calibration. Absolute character, landmarks and graph paths are
+// written through PathForSequence.
 void CreateSequenceLayout(const std::string& dir, const SequenceInfo& info, const Rig& rig,
                           bool with_ground_truth = false);
 

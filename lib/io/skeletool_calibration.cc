@@ -45,6 +45,17 @@ int ParseSize(const TextFile& file, std::string_view token) {
   return static_cast<int>(value);
 }
 
+// Distortion coefficients beyond this magnitude are no lens (real ones, rational terms included,
+// stay within a few hundred) and overflow the projection.
+constexpr double kMaxDistortion = 1e6;
+
+void CheckDistortion(const TextFile& file, const std::vector<double>& values, const char* what) {
+  for (double v : values) {
+    if (!(std::abs(v) <= kMaxDistortion))
+      file.Fail(std::string(what) + " within +-1e6", FormatDouble(v));
+  }
+}
+
 struct CameraBlock {
   Camera camera;
   int line = 0;  // of its `name` line
@@ -60,6 +71,10 @@ void SetIntrinsic(const TextFile& file, const std::vector<double>& values, Camer
                        m.row(3) == Eigen::RowVector4d(0, 0, 0, 1);
   if (!pinhole) {
     file.Fail("an intrinsic matrix 'fx s cx 0  0 fy cy 0  0 0 1 0  0 0 0 1'");
+  }
+  if (!(m(0, 0) > 0 && m(1, 1) > 0)) {
+    file.Fail("positive focal lengths fx, fy (pixels) in the intrinsic matrix",
+              "fx " + FormatDouble(m(0, 0)) + ", fy " + FormatDouble(m(1, 1)));
   }
   camera->SetK(m.topLeftCorner<3, 3>());
 }
@@ -148,14 +163,20 @@ Rig ParseCalibration(TextFile* file) {
       if (tokens.size() != 2 && tokens.size() != 3) file->Fail("'radial K1'", JoinTokens(tokens));
       const double k1 = file->ParseDouble(tokens[1], "radial distortion k1");
       const double k2 = tokens.size() == 3 ? file->ParseDouble(tokens[2], "radial k2") : 0.0;
+      CheckDistortion(*file, {k1, k2}, "radial distortion coefficients");
       if (keep) {
         camera.k1 = k1;
         camera.k2 = k2;
       }
+    } else if (key == "distortion") {
+      // deepcap's extension for OpenCV calibrations: k1 k2 p1 p2 k3 k4 k5 k6.
+      const std::vector<double> v = ReadNumbers(file, &tokens, 8, "distortion");
+      CheckDistortion(*file, v, "distortion coefficients");
+      if (keep) camera.SetDistortionCoefficients(v);
     } else {
       file->Fail(
           "a camera keyword (name, sensor, size, animated, frame, intrinsic, extrinsic, "
-          "radial)",
+          "radial, distortion)",
           key);
     }
   }
@@ -205,6 +226,14 @@ void WriteSkeletoolCalibration(const std::string& path, const Rig& rig) {
     const double radial[2] = {camera.k1, camera.k2};
     AppendNumbers(&out, radial, camera.k2 != 0 ? 2 : 1);
     out += '\n';
+    // The full model only when a term beyond k1, k2 is set, so plain files stay the original's.
+    if (camera.p1 != 0 || camera.p2 != 0 || camera.k3 != 0 || camera.k4 != 0 || camera.k5 != 0 ||
+        camera.k6 != 0) {
+      out += "  distortion ";
+      const std::vector<double> c = camera.DistortionCoefficients();
+      AppendNumbers(&out, c.data(), 8);
+      out += '\n';
+    }
   }
   WriteStringAtomically(path, out);
 }

@@ -1,5 +1,7 @@
 #include "io/skeletool_motion.h"
 
+#include <unordered_set>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text_file.h"
@@ -15,6 +17,7 @@ Motion ParseMotion(TextFile* file, int expected_dofs) {
   ExpectSkeletoolHeader(file, kHeader);
   std::vector<std::string_view> tokens;
   int num_dofs = expected_dofs;
+  std::unordered_set<int> seen;
   while (file->NextTokens(&tokens)) {
     const int found = static_cast<int>(tokens.size()) - 1;
     if (num_dofs < 0) num_dofs = found;  // the first frame sets the count
@@ -22,7 +25,11 @@ Motion ParseMotion(TextFile* file, int expected_dofs) {
       file->Fail("'frameIdx' and " + std::to_string(num_dofs) + " DOF values",
                  std::to_string(found) + " DOF values");
     }
-    motion.frame_ids.push_back(ParseFrameIndex(*file, tokens[0]));
+    const int frame_id = ParseFrameIndex(*file, tokens[0]);
+    if (frame_id < 0) file->Fail("a frame index >= 0", tokens[0]);
+    if (!seen.insert(frame_id).second)
+      file->Fail("a frame index not used by an earlier line", tokens[0]);
+    motion.frame_ids.push_back(frame_id);
     Eigen::VectorXd frame(num_dofs);
     for (int d = 0; d < num_dofs; ++d) frame[d] = file->ParseDouble(tokens[d + 1], "DOF value");
     motion.frames.push_back(std::move(frame));

@@ -7,7 +7,8 @@
 
 namespace deepcap {
 
-// `expected_dofs` < 0 takes the count from the first frame and requires it on every line.
+// `expected_dofs` < 0 takes the count from the first frame and requires it on every line. Frame
+// indices are distinct and >= 0, DOF values finite; anything else is an Error naming the line.
 Motion ReadSkeletoolMotion(const std::string& path, int expected_dofs = -1);
 Motion ParseSkeletoolMotion(const std::string& name, std::string contents, int expected_dofs = -1);
 

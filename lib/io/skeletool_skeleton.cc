@@ -208,7 +208,7 @@ Skeleton ParseSkeleton(TextFile* file) {
   try {
     skeleton.Finalize();
   } catch (const Error& e) {
-    throw Error(file->name() + ": " + e.what());
+    throw Error(file->name() + ": " + PrintableExcerpt(e.what(), 300));
   }
   return skeleton;
 }

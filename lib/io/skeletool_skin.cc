@@ -25,23 +25,26 @@ struct VertexLine {
 // previous weight: "5513 2 0.3980495513 3 ..." is vertex 5513 with weight 0.398049 for bone 2,
 // and "2.55001e-0710" is 2.55001e-07 of vertex 10. Tokens still read as `vIdx (bone weight)*`, but
 // every weight except a line's last ends with the line's index. A file is taken to be written so
-// only when that holds for every line with two or more influences and for at least ten of them
-// (a coincidence over so many lines is implausible); the suffixes are then removed.
+// when that holds for at least ten lines with two or more influences (a coincidence over so many
+// lines is implausible) and fails on at most one line in a hundred more: those few are malformed
+// and reported at their own line, not as a bad weight of the first glued line. The suffixes are
+// then removed.
 bool HasGluedVertexIndices(const std::vector<VertexLine>& lines) {
-  int checked = 0;
+  int matched = 0, mismatched = 0;
   for (const VertexLine& line : lines) {
+    if (line.tokens.size() < 5) continue;
     const std::string_view index = line.tokens[0];
-    for (size_t k = 2; k + 2 < line.tokens.size(); k += 2) {
+    bool glued = true;
+    for (size_t k = 2; glued && k + 2 < line.tokens.size(); k += 2) {
       const std::string_view weight = line.tokens[k];
-      if (weight.size() <= index.size() || weight.substr(weight.size() - index.size()) != index) {
-        return false;
-      }
       double value;
-      if (!ParseDouble(weight.substr(0, weight.size() - index.size()), &value)) return false;
+      glued = weight.size() > index.size() &&
+              weight.substr(weight.size() - index.size()) == index &&
+              ParseDouble(weight.substr(0, weight.size() - index.size()), &value);
     }
-    if (line.tokens.size() >= 5) ++checked;
+    ++(glued ? matched : mismatched);
   }
-  return checked >= 10;
+  return matched >= 10 && mismatched <= 1 + matched / 100;
 }
 
 Skin ParseSkin(TextFile* file, const Skeleton& skeleton, int expected_vertices) {
@@ -108,12 +111,23 @@ Skin ParseSkin(TextFile* file, const Skeleton& skeleton, int expected_vertices) 
                        std::string(line.tokens[k]));
       }
       std::string_view weight_text = line.tokens[k + 1];
-      if (glued && k + 2 < line.tokens.size()) {
+      const bool has_suffix = glued && k + 2 < line.tokens.size();
+      if (has_suffix) {
+        if (weight_text.size() <= index_text.size() ||
+            weight_text.substr(weight_text.size() - index_text.size()) != index_text) {
+          ThrowFileError(file->name(), line.number,
+                         "skin weight (a number) followed by the vertex index " +
+                             std::string(index_text) + ", as everywhere else in this file",
+                         std::string(line.tokens[k + 1]));
+        }
         weight_text.remove_suffix(index_text.size());
       }
       double weight;
       if (!ParseDouble(weight_text, &weight)) {
-        ThrowFileError(file->name(), line.number, "skin weight (a number)",
+        ThrowFileError(file->name(), line.number,
+                       has_suffix ? "skin weight (a finite number) followed by the vertex index " +
+                                        std::string(index_text)
+                                  : std::string("skin weight (a finite number)"),
                        std::string(line.tokens[k + 1]));
       }
       influences.emplace_back(bone, weight);

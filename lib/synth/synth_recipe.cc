@@ -45,7 +45,7 @@ SynthRecipe ReadSynthRecipe(const std::string& path) {
   Get(j, path, "graph_nodes", &r.graph_nodes);
   Get(j, path, "default_rigidity", &r.default_rigidity);
   Get(j, path, "retarget_map", &r.retarget_map);
-  r.retarget_map = Resolve(path, r.retarget_map);
+  r.retarget_map = r.retarget_map == "auto" ? "" : Resolve(path, r.retarget_map);
   if (!j.contains("splits") || !j["splits"].is_object() || j["splits"].empty())
     throw Error(path +
                 ": expected \"splits\": {\"train\": {\"motion\": ..., \"frames\": ...}, ...}");
@@ -80,8 +80,7 @@ SynthRecipe ReadSynthRecipe(const std::string& path) {
     Get(k, path, "swap_rate", &r.keypoint_swap_rate);
     Get(k, path, "occlusion_tolerance_mm", &r.occlusion_tolerance_mm);
   }
-  Get(j, path, "background", &r.background);
-  if (r.background != "green") r.background = Resolve(path, r.background);
+  if (j.contains("background")) r.background = ReadBackground(j["background"], path);
   Get(j, path, "jpeg_quality", &r.jpeg_quality);
   if (j.contains("appearance")) r.appearance = ReadAppearance(j["appearance"], path);
   Get(j, path, "seed", &r.seed);

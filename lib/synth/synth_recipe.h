@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "synth/appearance.h"
+#include "synth/background.h"
 #include "synth/secondary_motion.h"
 
 namespace deepcap {
@@ -22,7 +23,7 @@ struct SynthRecipe {
   double default_rigidity = 10.0;  // per-vertex rigidity when the character has no segmentation
   std::map<std::string, std::string> motions;  // split -> .motion or .bvh
   std::map<std::string, std::string> frames;   // split -> frame selection (core/frame_selection.h)
-  std::string retarget_map;                    // for BVH motions
+  std::string retarget_map;  // for BVH motions; empty ("auto"): picked from the BVH's joint names
   int cameras = 14;
   double ring_radius_mm = 3500.0;
   double low_height_mm = 800.0, high_height_mm = 2300.0;  // above the floor
@@ -33,8 +34,8 @@ struct SynthRecipe {
   double keypoint_miss_rate = 0.02;
   double keypoint_swap_rate = 0.01;
   double occlusion_tolerance_mm = 200.0;
-  std::string background = "green";  // or a folder of images
-  AppearanceOptions appearance;      // light and camera response (synth/appearance.h)
+  BackgroundOptions background;  // green, photos or a green screen (synth/background.h)
+  AppearanceOptions appearance;  // light and camera response (synth/appearance.h)
   int jpeg_quality = 95;
   uint32_t seed = 7;
   nlohmann::json json;  // the recipe as read, stored in sequence.json

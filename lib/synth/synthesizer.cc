@@ -17,6 +17,8 @@
 #include "io/bvh.h"
 #include "io/character_io.h"
 #include "io/deformation_io.h"
+#include "io/graph_io.h"
+#include "io/image_file.h"
 #include "io/mesh_io.h"
 #include "io/openpose.h"
 #include "io/points_json.h"
@@ -31,6 +33,7 @@
 #include "model/studio_rig.h"
 #include "render/mask_iou.h"
 #include "render/rasterizer.h"
+#include "synth/background.h"
 #include "synth/secondary_motion.h"
 
 namespace deepcap {
@@ -43,19 +46,19 @@ std::string Lowercase(std::string s) {
   return s;
 }
 
-Motion LoadMotion(const std::string& path, const Character& character, const SynthRecipe& recipe) {
+// A .motion, or a .bvh retargeted with `retarget_map` (empty: the shipped map its joint names
+// call for; `map_used` names it).
+Motion LoadMotion(const std::string& path, const Character& character,
+                  const std::string& retarget_map, std::string* map_used) {
   const std::string ext = Lowercase(fs::path(path).extension().string());
-  if (ext == ".bvh") {
-    if (recipe.retarget_map.empty())
-      throw Error(recipe.path + ": expected \"retarget_map\" for the BVH motion " + path);
-    const Bvh bvh = ReadBvh(path);
-    return RetargetMotion(bvh, character, ReadRetargetMap(recipe.retarget_map), RetargetOptions());
-  }
+  if (ext == ".bvh") return RetargetBvhFile(path, character, retarget_map, map_used);
   return ReadSkeletoolMotion(path, character.skeleton.NumDofs());
 }
 
-// Per-part colours for characters without a texture: one hue per dominant skin bone.
-std::vector<Eigen::Vector3f> PartColours(const Character& character) {
+// Per-part colours for characters without a texture: one hue per dominant skin bone. In front of
+// a green screen people wear no green: `avoid_green` leaves out the hues from yellow-green to
+// cyan-green.
+std::vector<Eigen::Vector3f> PartColours(const Character& character, bool avoid_green) {
   std::vector<Eigen::Vector3f> colours(character.mesh.NumVertices());
   for (int i = 0; i < character.mesh.NumVertices(); ++i) {
     int best = character.skin.vertex_begin[i];
@@ -63,7 +66,12 @@ std::vector<Eigen::Vector3f> PartColours(const Character& character) {
       if (character.skin.influence_weight[e] > character.skin.influence_weight[best]) best = e;
     const int bone =
         character.skin.influence_bone.empty() ? 0 : character.skin.influence_bone[best];
-    const float hue = std::fmod(bone * 0.618034f, 1.0f) * 6.0f;
+    float hue = std::fmod(bone * 0.618034f, 1.0f) * 6.0f;
+    if (avoid_green) {
+      constexpr float kFrom = 1.2f, kTo = 3.0f;  // the green band, in sixths of the hue circle
+      hue *= (6.0f - (kTo - kFrom)) / 6.0f;
+      if (hue >= kFrom) hue += kTo - kFrom;
+    }
     const float x = 1.0f - std::abs(std::fmod(hue, 2.0f) - 1.0f);
     Eigen::Vector3f rgb = hue < 1   ? Eigen::Vector3f(1, x, 0)
                           : hue < 2 ? Eigen::Vector3f(x, 1, 0)
@@ -76,17 +84,6 @@ std::vector<Eigen::Vector3f> PartColours(const Character& character) {
   return colours;
 }
 
-void WriteImageAtomically(const std::string& path, const cv::Mat& image,
-                          const std::vector<int>& params) {
-  const std::string tmp = TemporaryPathFor(path);
-  if (!cv::imwrite(tmp, image, params)) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw Error(path + ": cannot write image");
-  }
-  RenameFile(tmp, path);
-}
-
 struct Scene {
   SynthRecipe recipe;
   Character character;
@@ -97,20 +94,40 @@ struct Scene {
   std::map<int, NodeDeformation> deformation;  // per selected frame, A = 0
   cv::Mat texture;
   std::vector<Eigen::Vector3f> part_colours;
-  std::vector<std::string> backgrounds;
+  std::vector<std::string> backgrounds;     // photos
+  std::vector<cv::Mat> camera_backgrounds;  // per camera: its photo (per_camera) or green screen
   Eigen::Vector3d light_in_world;
   uint32_t seed = 0;
 };
 
-// Background image for a camera and frame: green screen or an image of the folder.
-cv::Mat Background(const Scene& scene, const Camera& camera, int frame, int c) {
-  if (scene.backgrounds.empty())
-    return cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(64, 177, 0));
-  const std::string& file = scene.backgrounds[(frame * 31 + c * 7) % scene.backgrounds.size()];
+cv::Mat ReadPhoto(const std::string& file, const Camera& camera) {
   cv::Mat image = cv::imread(file, cv::IMREAD_COLOR);
   if (image.empty()) throw Error(file + ": cannot read background image");
   cv::resize(image, image, cv::Size(camera.width, camera.height));
   return image;
+}
+
+// The background of a camera and frame: flat green, a photo of the folder (per frame, or the
+// camera's own), or the camera's green screen with this frame's noise from `rng`.
+cv::Mat Background(const Scene& scene, const Camera& camera, int frame, int c, std::mt19937* rng) {
+  const BackgroundOptions& b = scene.recipe.background;
+  switch (b.kind) {
+    case BackgroundOptions::Kind::kFlatGreen:
+      return cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(64, 177, 0));
+    case BackgroundOptions::Kind::kGreenScreen:
+      return NoisyGreenScreen(b.screen, scene.camera_backgrounds[c], rng);
+    case BackgroundOptions::Kind::kPhotos:
+      if (b.per_camera) return scene.camera_backgrounds[c].clone();
+      return ReadPhoto(scene.backgrounds[(frame * 31 + c * 7) % scene.backgrounds.size()], camera);
+  }
+  return cv::Mat();
+}
+
+// Draws of the background's per-frame noise (a stream of its own, so the detections and the
+// camera response stay those of the same recipe without it); frame -1 is the clean plate's.
+std::mt19937 BackgroundRng(uint32_t seed, int frame, int c) {
+  return std::mt19937(seed * 40503u + static_cast<uint32_t>(frame + 1) * 2654435769u +
+                      static_cast<uint32_t>(c) * 97u);
 }
 
 void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::string& out,
@@ -139,8 +156,13 @@ void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::s
     RasterOutputs what;
     what.colour = true;
     rasterizer->Render(camera, character.mesh, deformed->vertices, what, &shading, buffers);
-    cv::Mat image = Background(scene, camera, frame, c);
+    std::mt19937 background_rng = BackgroundRng(scene.seed, frame, c);
+    cv::Mat image = Background(scene, camera, frame, c, &background_rng);
     buffers->colour.copyTo(image, buffers->coverage);
+    if (scene.recipe.background.kind == BackgroundOptions::Kind::kGreenScreen) {
+      ApplyGreenSpill(scene.recipe.background.screen, buffers->coverage,
+                      scene.camera_backgrounds[c], &image);
+    }
     // The camera response draws from its own stream: detections stay those of the same recipe
     // without it.
     std::mt19937 response_rng(scene.seed * 2654435761u + static_cast<uint32_t>(frame) * 31u +
@@ -184,6 +206,10 @@ void RenderFrame(const Scene& scene, const DeformationLayer& layer, const std::s
 
 }  // namespace
 
+std::string CleanPlatePath(const std::string& sequence_dir, const std::string& camera) {
+  return sequence_dir + "/clean_plates/" + camera + ".png";
+}
+
 SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   if (options.out.empty()) throw Error("--out: expected the sequence folder");
   Scene scene;
@@ -214,7 +240,10 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
                                            character.vertex_rigidity, recipe.seed, rest_landmarks)
           : BuildEmbeddedGraphFromGraphMesh(character.mesh, ReadMesh(recipe.graph_mesh),
                                             character.vertex_rigidity, rest_landmarks);
-  scene.motion = LoadMotion(motion_path, character, recipe);
+  std::string map_used;
+  scene.motion = LoadMotion(
+      motion_path, character,
+      options.retarget_map.empty() ? recipe.retarget_map : options.retarget_map, &map_used);
   if (scene.motion.fps <= 0) scene.motion.fps = 25.0;
   scene.frames =
       ParseFrameSelection(options.frames.empty() ? recipe.frames[options.split] : options.frames,
@@ -269,13 +298,27 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   if (!character.mesh.texture_path.empty() && fs::exists(character.mesh.texture_path)) {
     scene.texture = cv::imread(character.mesh.texture_path, cv::IMREAD_COLOR);
   } else {
-    scene.part_colours = PartColours(character);
+    scene.part_colours =
+        PartColours(character, recipe.background.kind == BackgroundOptions::Kind::kGreenScreen);
   }
-  if (recipe.background != "green") {
-    for (const auto& entry : fs::directory_iterator(recipe.background))
+  const BackgroundOptions& background = recipe.background;
+  if (background.kind == BackgroundOptions::Kind::kPhotos) {
+    std::error_code error;
+    for (const auto& entry : fs::directory_iterator(background.folder, error))
       scene.backgrounds.push_back(entry.path().string());
     std::sort(scene.backgrounds.begin(), scene.backgrounds.end());
-    if (scene.backgrounds.empty()) throw Error(recipe.background + ": expected background images");
+    if (scene.backgrounds.empty())
+      throw Error(recipe.path + ": \"background\": expected images in " + background.folder);
+  }
+  for (int c = 0; c < scene.rig.Size(); ++c) {
+    const Camera& camera = scene.rig.cameras[c];
+    if (background.kind == BackgroundOptions::Kind::kGreenScreen) {
+      scene.camera_backgrounds.push_back(RenderGreenScreen(background.screen, camera.width,
+                                                           camera.height, recipe.seed * 131u + c));
+    } else if (background.kind == BackgroundOptions::Kind::kPhotos && background.per_camera) {
+      scene.camera_backgrounds.push_back(
+          ReadPhoto(scene.backgrounds[(c * 7) % scene.backgrounds.size()], camera));
+    }
   }
 
   // Layout and ground truth (deterministic, so rewriting them on resume gives the same bytes).
@@ -289,6 +332,16 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   info.units = "mm";
   info.recipe = recipe.json;
   info.seed = recipe.seed;
+  // A graph of the character's own (the recipe's graph mesh, as DDC's) is named in the sequence,
+  // so mvbl fits with it by default. A graph built for the simulation from `graph_nodes` is not:
+  // on cmu_bcn_studio, MVBL with that 150-node graph reaches AMVIoU 92.5 against 96.3 with its
+  // default 500 nodes.
+  if (!recipe.graph_mesh.empty()) {
+    std::filesystem::create_directories(options.out);
+    const std::string graph_path = options.out + "/graph.json";
+    WriteEmbeddedGraph(graph_path, scene.graph);
+    info.graph = fs::absolute(graph_path).lexically_normal().string();
+  }
   CreateSequenceLayout(options.out, info, scene.rig, /*with_ground_truth=*/true);
   fs::create_directories(options.out + "/.synth");  // per-frame completion markers
   Motion gt_motion;
@@ -316,10 +369,23 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   WriteDeformation(options.out + "/gt/deformation.json", gt_deformation);
   WriteSkeletoolMeshes(options.out + "/gt/meshes.meshes", gt_meshes);
   WriteFramePoints(options.out + "/gt/landmarks3d.json", gt_landmarks);
+  if (background.IsStatic()) {
+    // Clean plates: each static camera's background alone, through the same camera response.
+    fs::create_directories(options.out + "/clean_plates");
+    for (int c = 0; c < scene.rig.Size(); ++c) {
+      const Camera& camera = scene.rig.cameras[c];
+      std::mt19937 rng = BackgroundRng(scene.seed, -1, c);
+      cv::Mat plate = Background(scene, camera, -1, c, &rng);
+      std::mt19937 response_rng(scene.seed * 2654435761u + 977u * static_cast<uint32_t>(c) + 1u);
+      ApplyCameraResponse(recipe.appearance, &response_rng, &plate);
+      WriteImageAtomically(CleanPlatePath(options.out, camera.name), plate, {});
+    }
+  }
 
   // Render the frames not finished yet, in parallel.
   SynthStats stats;
   stats.frames = static_cast<int>(scene.frames.size());
+  stats.retarget_map = map_used;
   std::vector<int> todo;
   for (int f : scene.frames) {
     if (fs::exists(options.out + "/.synth/" + std::to_string(f) + ".done")) {

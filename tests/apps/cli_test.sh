@@ -120,9 +120,95 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
   check "render without meshes" fails_with "meshes.meshes" "$bin" render --dataset="$tmp/seq" \
     --prediction="$tmp/seq" --out="$tmp/x.mp4"
   check "render leaves no video behind on error" [ ! -e "$tmp/x.mp4" ]
+  # Import: the sequence written as an EasyMocap folder and imported back fits the same.
+  "$bin" to-easymocap --dataset="$tmp/seq" --out="$tmp/em" > /dev/null
+  check "to-easymocap writes yml" [ -s "$tmp/em/intri.yml" ] && [ -s "$tmp/em/extri.yml" ]
+  character=$(json_value "$tmp/seq/sequence.json" "['character']")
+  case "$character" in /*) ;; *) character="$tmp/seq/$character" ;; esac
+  "$bin" import --images="$tmp/em/images" --keypoints="$tmp/em/openpose" \
+    --masks="$tmp/seq/masks" --calibration="$tmp/em/intri.yml,$tmp/em/extri.yml" \
+    --character="$character" --out="$tmp/imported" > "$tmp/import.txt" 2> /dev/null
+  check "import summary" grep -q "^import: 2 cameras, 3 frames" "$tmp/import.txt"
+  "$bin" mvbl --dataset="$tmp/imported" --stages=pose --out="$tmp/ri" > /dev/null 2>&1
+  "$bin" mvbl --dataset="$tmp/seq" --stages=pose --out="$tmp/rs" > /dev/null 2>&1
+  check "imported sequence fits the same" python3 -c "import json,sys
+a,b=(json.load(open(f)) for f in sys.argv[1:])
+sys.exit(not (a.keys()==b.keys() and max(abs(x-y) for f in a for n in a[f] for x,y in zip(a[f][n],b[f][n]))<0.01))" \
+    "$tmp/ri/landmarks3d.json" "$tmp/rs/landmarks3d.json"
+  check "import needs footage" fails_with "exactly one of --images" "$bin" import \
+    --calibration="$tmp/em/intri.yml,$tmp/em/extri.yml" --character="$character" --out="$tmp/i2"
+  check "import bad frames" fails_with "frame numbers are" "$bin" import --images="$tmp/em/images" \
+    --calibration="$tmp/em/intri.yml,$tmp/em/extri.yml" --character="$character" \
+    --frames=100:200 --out="$tmp/i3"
+  check "import leaves no sequence on error" [ ! -e "$tmp/i3/sequence.json" ]
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
   check "synth unknown split" fails_with "no split 'nope'" "$bin" synth \
     --recipe="$here/datasets/cmu_bcn_studio.json" --split=nope --out="$tmp/seq3"
+  # key: masks from the images, scored against the sequence's exact ones; a second run keeps them.
+  iou_above() { python3 -c "import json,sys; sys.exit(not json.load(open(sys.argv[1]))['iou_percent_mean'] > float(sys.argv[2]))" "$@"; }
+  "$bin" key --dataset="$tmp/seq" --out="$tmp/keyed" > "$tmp/key.json" 2> /dev/null
+  check "key writes masks" [ -f "$tmp/keyed/cam01/000002.png" ]
+  check "key chroma iou" iou_above "$tmp/key.json" 90
+  "$bin" key --dataset="$tmp/seq" --out="$tmp/keyed" > "$tmp/key2.json" 2> /dev/null
+  check "key resumes" [ "$(json_value "$tmp/key2.json" "['kept']")" = 6 ]
+  "$bin" key --dataset="$tmp/seq" --method=background --background="$tmp/seq/clean_plates" \
+    --out="$tmp/keyed_plates" > "$tmp/key3.json" 2> /dev/null
+  check "key background iou" iou_above "$tmp/key3.json" 95
+  check "key unknown method" fails_with "--method: expected chroma or background, found 'magic'" \
+    "$bin" key --dataset="$tmp/seq" --method=magic --out="$tmp/k4"
+  check "key missing dataset" fails_with "none/sequence.json" "$bin" key --dataset="$tmp/none"
+  check "key needs a dataset" fails_with "^deepcap key: error: --dataset" "$bin" key
+  check "key missing clean plate" fails_with "cam0[01].png or .jpg" "$bin" key --dataset="$tmp/seq" \
+    --method=background --background="$tmp" --out="$tmp/k5"
+  check "key bad screen" fails_with "--screen: expected green or blue" "$bin" key \
+    --dataset="$tmp/seq" --screen=red --out="$tmp/k6"
+  # Retargeting picks the map from the BVH's joint names (Boxing_Toes: Vicon/MotionBuilder).
+  if [ -f "$models/BVH/Boxing_Toes.bvh" ]; then
+    "$bin" synth --recipe="$here/datasets/cmu_bcn_studio.json" --motion="$models/BVH/Boxing_Toes.bvh" \
+      --frames=1000:1001 --cameras=1 --out="$tmp/boxing" > "$tmp/boxing.json" 2> /dev/null
+    check "synth retargets a Vicon BVH" grep -q "vicon_to_bcn_epileptic.json" "$tmp/boxing.json"
+    printf 'HIERARCHY\nROOT pelvis\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n End Site\n {\n  OFFSET 0 10 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.04\n0 90 0 0 0 0\n' > "$tmp/unknown.bvh"
+    check "synth unknown BVH convention" fails_with "unknown joint naming convention.*pelvis.*maps tried" \
+      "$bin" synth --recipe="$here/datasets/cmu_bcn_studio.json" --motion="$tmp/unknown.bvh" \
+      --out="$tmp/unknown"
+  fi
+  # Export: the ground truth and an mvbl prediction, in world coordinates, in each format.
+  "$bin" export --prediction="$tmp/seq/gt" --character="$bcn" --format=bvh \
+    --out="$tmp/exp/gt.bvh" > "$tmp/export.txt"
+  check "export bvh" [ "$(grep -c -e '^Frames: 3$' -e '^ROOT ' "$tmp/exp/gt.bvh")" = 2 ]
+  check "export bvh frame rate" grep -q "^Frame Time: 0.00833330$" "$tmp/exp/gt.bvh"  # 120 fps
+  check "export places the skeleton on the surface" grep -q "centroids at most [0-9]\{1,2\}\.[0-9]* mm" \
+    "$tmp/export.txt"
+  "$bin" export --prediction="$tmp/r1" --character="$bcn" --format=gltf --out="$tmp/exp/r1.glb" \
+    > /dev/null
+  check "export glb" [ "$(head -c 4 "$tmp/exp/r1.glb")" = glTF ]
+  "$bin" export --prediction="$tmp/r1" --character="$bcn" --format=obj --frames=1:3 \
+    --out="$tmp/exp/obj" > /dev/null
+  check "export obj per frame" [ -f "$tmp/exp/obj/000001.obj" ] && [ -f "$tmp/exp/obj/000002.obj" ] \
+    && [ ! -e "$tmp/exp/obj/000000.obj" ]
+  "$bin" export --prediction="$tmp/r1" --character="$bcn" --format=ply --out="$tmp/exp/ply" > /dev/null
+  check "export ply per frame" [ "$(ls "$tmp/exp/ply" | grep -c '\.ply$')" = 3 ]
+  check "export missing folder" fails_with "nope: expected a prediction folder" "$bin" export \
+    --prediction="$tmp/nope" --character="$bcn" --format=bvh --out="$tmp/exp/x.bvh"
+  mkdir -p "$tmp/no_report" "$tmp/shifted"
+  cp "$tmp/r1/motion.motion" "$tmp/r1/meshes.meshes" "$tmp/no_report/"
+  check "export needs the translations" fails_with "report.json: not found" "$bin" export \
+    --prediction="$tmp/no_report" --character="$bcn" --format=bvh --out="$tmp/exp/x.bvh"
+  cp "$tmp/r1/motion.motion" "$tmp/r1/meshes.meshes" "$tmp/shifted/"
+  python3 -c "import json,sys; r=json.load(open(sys.argv[1]))
+for f in r['frames'].values(): f['translation_mm'][0]+=1000
+json.dump(r,open(sys.argv[2],'w'))" "$tmp/r1/report.json" "$tmp/shifted/report.json"
+  check "export checks the placement" fails_with "centroid is 1[0-9]{3} mm from that of meshes.meshes" \
+    "$bin" export --prediction="$tmp/shifted" --character="$bcn" --format=gltf --out="$tmp/exp/x.glb"
+  check "export leaves nothing behind on error" [ ! -e "$tmp/exp/x.bvh" ] && [ ! -e "$tmp/exp/x.glb" ]
+  # infer's DOFs are camera-relative: the export must turn them into the world of its meshes.
+  "$bin" train --net=posenet --dataset="$tmp/seq" --out="$tmp/run" --iterations=2 --batch=2 \
+    --checkpoint_every=2 > /dev/null 2>&1
+  "$bin" infer --run="$tmp/run" --dataset="$tmp/seq" --out="$tmp/inf" > /dev/null 2>&1
+  "$bin" export --prediction="$tmp/inf" --character="$bcn" --format=bvh --out="$tmp/exp/inf.bvh" \
+    > "$tmp/export_infer.txt"
+  check "export places infer's skeleton in the world" grep -q "centroids at most 0.0[0-9] mm" \
+    "$tmp/export_infer.txt"
   # The ground truth scored as a prediction is perfect (AUC 100 x 30/31: nothing is below 0 mm).
   mkdir -p "$tmp/pred" "$tmp/empty"
   cp "$tmp/seq/gt/landmarks3d.json" "$tmp/seq/gt/meshes.meshes" "$tmp/pred/"
@@ -154,6 +240,14 @@ check "posenet refuses --posenet" fails_with "only for --net=defnet" "$bin" trai
 check "unknown net" fails_with "expected posenet or defnet" "$bin" train --net=other
 check "defnet scale range" fails_with "silhouette_scale" "$bin" train --net=defnet \
   --posenet="$tmp" --dataset="$tmp" --out="$tmp/d" --silhouette_scale=2
+check "export abc" fails_with "Alembic is not packaged in Debian 12.*--format=gltf" "$bin" export \
+  --prediction="$tmp" --format=abc --out="$tmp/x.abc"
+check "export bad format" fails_with "^deepcap export: error: --format: expected bvh, gltf, obj, ply or abc, found 'fbx'$" \
+  "$bin" export --prediction="$tmp" --format=fbx --out="$tmp/x.fbx"
+check "export bvh needs a .bvh" fails_with "--out: expected a .bvh file" "$bin" export \
+  --prediction="$tmp" --format=bvh --out="$tmp/x.txt"
+check "export bvh unit" fails_with "--bvh_unit: expected mm, cm or m, found 'inch'" "$bin" export \
+  --prediction="$tmp" --format=bvh --bvh_unit=inch --out="$tmp/x.bvh"
 "$bin" frobnicate > /dev/null 2>&1 && { echo "FAILED: unknown command exits 0"; failures=$((failures + 1)); }
 
 echo "cli: $passed passed, $failures failed, $skipped skipped"

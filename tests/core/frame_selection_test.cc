@@ -29,6 +29,31 @@ TEST(FrameSelection, ToleratesSpacesAroundListItems) {
   EXPECT_THROW(ParseFrameSelection("0,,2", 10), Error);  // an empty item is not a frame
 }
 
+TEST(SelectFrameNumbers, SelectsByNumberNotPosition) {
+  const std::vector<int> available = {800, 801, 802, 803, 805, 810};
+  EXPECT_EQ(SelectFrameNumbers("", available), available);
+  EXPECT_EQ(SelectFrameNumbers("800:803", available), (std::vector<int>{800, 801, 802}));
+  EXPECT_EQ(SelectFrameNumbers("800::5", available), (std::vector<int>{800, 805, 810}));
+  EXPECT_EQ(SelectFrameNumbers("802:", available), (std::vector<int>{802, 803, 805, 810}));
+  EXPECT_EQ(SelectFrameNumbers("810,800", available), (std::vector<int>{810, 800}));
+}
+
+TEST(SelectFrameNumbers, ErrorsShowTheValidNumbers) {
+  const std::vector<int> available = {800, 801, 802};
+  try {
+    SelectFrameNumbers("0:20", available);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--frames '0:20': selects no frame (the frame numbers are 800..802, 3 frames)");
+  }
+  EXPECT_THROW(SelectFrameNumbers("804", available), Error);
+  EXPECT_THROW(SelectFrameNumbers("802:800", available), Error);
+  EXPECT_THROW(SelectFrameNumbers("800:802:0", available), Error);
+  EXPECT_THROW(SelectFrameNumbers("a:b", available), Error);
+  EXPECT_THROW(SelectFrameNumbers("1:2:3:4", available), Error);
+}
+
 TEST(Shard, ParsesIOverN) {
   EXPECT_EQ(ParseShard("").index, 0);
   EXPECT_EQ(ParseShard("").count, 1);

@@ -53,6 +53,31 @@ TEST(TextFile, NumberParsing) {
   EXPECT_FALSE(ParseDouble("", &d));
   EXPECT_TRUE(ParseInt("42", &i));
   EXPECT_FALSE(ParseInt("4.2", &i));
+  // Issue 15: from_chars reads "nan" and "inf"; no format here holds them.
+  for (const char* bad : {"nan", "-nan", "NaN", "inf", "-inf", "+infinity", "1e309", "-1e400"})
+    EXPECT_FALSE(ParseDouble(bad, &d)) << bad;
+  EXPECT_TRUE(ParseDouble("-1e308", &d));
+  TextFile file("m.motion", "0 nan 1e309 +\n");
+  std::vector<std::string_view> tokens;
+  file.NextTokens(&tokens);
+  try {
+    file.ParseDouble(tokens[1], "value");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "m.motion:1: expected value (a finite number), found 'nan'");
+  }
+  try {
+    file.ParseDouble(tokens[2], "value");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "m.motion:1: expected value (a finite number), found '1e309'");
+  }
+  try {
+    file.ParseDouble(tokens[3], "value");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "m.motion:1: expected value (a number), found '+'");
+  }
 }
 
 TEST(AtomicFile, WritesAndLeavesNothingOnFailure) {

@@ -204,10 +204,53 @@ TEST_F(EvaluationTest, MissingAndNonFiniteLandmarksAreNamed) {
   }
 }
 
+// Issue 15: a predicted landmark of -1e308 (finite, but its squared error is not) made eval print
+// "-" and write null metrics with exit 0; it must refuse, naming the file, frame and landmark.
+TEST_F(EvaluationTest, AbsurdPredictedLandmarkIsRefusedByName) {
+  const std::string dir = GroundTruthPrediction("absurd_landmark", Eigen::Vector3d::Zero());
+  nlohmann::json json = nlohmann::json::parse(std::ifstream(dir + "/landmarks3d.json"));
+  json["41"]["l_elbow"][0] = -1e308;
+  std::ofstream(dir + "/landmarks3d.json") << json.dump();
+  try {
+    RunEvaluation(Options(dir));
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir + "/landmarks3d.json: frame 41, 'l_elbow': expected "
+                                          "coordinates within +-1e7 mm, found '[-1e+308,"));
+  }
+}
+
 TEST_F(EvaluationTest, UnknownInputCameraIsAnError) {
   EvaluationOptions options = Options(GroundTruthPrediction("cam", Eigen::Vector3d::Zero()));
   options.input_camera = "no_such_camera";
   EXPECT_THROW(RunEvaluation(options), Error);
+}
+
+}  // namespace
+}  // namespace deepcap
+
+namespace deepcap {
+namespace {
+
+TEST(FrameCoverage, SaysHowManyFramesAndHowToScoreAll) {
+  EvaluationReport report;
+  report.pose.resize(2);
+  report.surface.resize(1);
+  report.surface_summary = SurfaceSummary{};
+  EvaluationOptions options;  // every 10th, every 100th
+  EXPECT_EQ(DescribeFrameCoverage(report, options, 20),
+            "eval: scored 2 of 20 frames for pose (every 10) and 1 for the surface (every 100); "
+            "to score every frame pass --pose_every=1 --surface_every=1");
+  options.pose_every = 1;
+  options.surface_every = 1;
+  report.pose.resize(20);
+  report.surface.resize(20);
+  EXPECT_EQ(DescribeFrameCoverage(report, options, 20),
+            "eval: scored 20 of 20 frames for pose (every 1) and 20 for the surface (every 1)");
+  report.surface_summary.reset();
+  EXPECT_EQ(DescribeFrameCoverage(report, options, 20),
+            "eval: scored 20 of 20 frames for pose (every 1), none for the surface (the "
+            "prediction has no meshes.meshes)");
 }
 
 }  // namespace

@@ -216,6 +216,9 @@ TEST(BvhTest, GuessesUnitsFromHeight) {
     EXPECT_EQ(bvh.motion.NumFrames(), 3069);
     EXPECT_EQ(bvh.extra_frame_lines, 1);  // the file has 3070 frame lines
     EXPECT_DOUBLE_EQ(bvh.motion.fps, 100.0);
+    BvhOptions strict;
+    strict.max_extra_frames = 0;
+    EXPECT_THROW(ReadBvh(boxing, strict), Error);
   }
 }
 
@@ -231,6 +234,44 @@ TEST(BvhTest, HandlesCrlfAndFixedJoints) {
   EXPECT_LT((p[2] - Eigen::Vector3d(0, 2, 0)).norm(), 1e-12);
 }
 
+// Issue 15: a `Frames:` count well below the rows was accepted without a word (the rows beyond it
+// dropped); above the rows it named neither the count nor the rows.
+TEST(BvhTest, FrameCountMustMatchTheRows) {
+  std::string text = kSmall;
+  text.replace(text.find("Frames: 2"), 9, "Frames: 0");
+  text += "1 2 3 0 0 0 0 0 0 0\n1 2 3 0 0 0 0 0 0 0\n";  // 4 rows
+  const std::string fewer = WriteTemp("bvh_fewer_declared", text);
+  EXPECT_THAT(ErrorOf(fewer),
+              HasSubstr(fewer + ":28: expected 0 frame rows ('Frames: 0'), found '4 rows'"));
+  text = kSmall;
+  text.replace(text.find("Frames: 2"), 9, "Frames: 9");
+  const std::string more = WriteTemp("bvh_more_declared", text);
+  EXPECT_THAT(ErrorOf(more), HasSubstr(more + ":30: expected 9 frame rows ('Frames: 9'), found "
+                                              "'2 rows, then the end of the file'"));
+}
+
+// Issue 15: NaN or inf in an OFFSET or a frame value was read and posed NaN.
+TEST(BvhTest, RefusesNonFiniteNumbers) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"OFFSET 0 10 0", "OFFSET 0 nan 0"},
+      {"OFFSET 2 0 0", "OFFSET 2 0 -inf"},
+      {"1 2 3 90 0 0 0 0 0 90", "1 2 3 90 0 0 NaN 0 0 90"},
+      {"1 2 3 90 0 0 0 0 0 90", "1 2 3 90 0 0 0 0 0 1e999"},
+  };
+  const std::vector<std::string> messages = {
+      ":8: expected an OFFSET value (a finite number), found 'nan'",
+      ":17: expected an OFFSET value (a finite number), found '-inf'",
+      ":29: expected a channel value (a finite number), found 'NaN'",
+      ":29: expected a channel value (a finite number), found '1e999'",
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    std::string text = kSmall;
+    text.replace(text.find(cases[i].first), cases[i].first.size(), cases[i].second);
+    const std::string path = WriteTemp("bvh_non_finite", text);
+    EXPECT_THAT(ErrorOf(path), HasSubstr(path + messages[i])) << cases[i].second;
+  }
+}
+
 TEST(BvhTest, BadInputs) {
   struct Case {
     std::string from, to, message;
@@ -244,7 +285,8 @@ TEST(BvhTest, BadInputs) {
        ":19: expected a channel name (Xposition ... Zrotation), found 'End'"},
       {"1 2 3 90 0 0 0 0 0 90", "1 2 3 90 0 0 0 0 0", ":29: expected 10 channel values in frame 1"},
       {"1 2 3 90 0 0 0 0 0 90", "1 2 3 90 0 0 x 0 0 90", ":29: expected a channel value"},
-      {"Frames: 2", "Frames: 3", ":30: expected 3 frames (Frames:), file ends after 2"},
+      {"Frames: 2", "Frames: 3",
+       ":30: expected 3 frame rows ('Frames: 3'), found '2 rows, then the end of the file'"},
       {"Frames: 2", "Frame: 2", ":26: expected 'Frames:', found 'Frame:'"},
       {"Frame Time: 0.04", "Frame Time: 0", ":27: expected a frame time > 0"},
   };
@@ -257,7 +299,8 @@ TEST(BvhTest, BadInputs) {
     const std::string message = ErrorOf(path);
     EXPECT_THAT(message, HasSubstr(path + c.message)) << c.to;
   }
-  // More frame lines than declared: ignored by default, an error when strict.
+  // One frame line more than declared (an exporter's off-by-one): ignored by default, an error
+  // when strict.
   {
     std::string text = kSmall;
     text.replace(text.find("Frames: 2"), 9, "Frames: 1");
@@ -266,13 +309,15 @@ TEST(BvhTest, BadInputs) {
     EXPECT_EQ(bvh.motion.NumFrames(), 1);
     EXPECT_EQ(bvh.extra_frame_lines, 1);
     BvhOptions strict{10.0};
-    strict.allow_extra_frames = false;
+    strict.max_extra_frames = 0;
     try {
       ReadBvh(path, strict);
       ADD_FAILURE();
     } catch (const Error& e) {
-      EXPECT_THAT(e.what(), HasSubstr(path + ":29: expected no more than 1 frames (Frames:)"));
+      EXPECT_THAT(e.what(),
+                  HasSubstr(path + ":29: expected 1 frame rows ('Frames: 1'), found '2 rows'"));
     }
+    text = kSmall;
     text += "1 2 3\n";
     const std::string bad_extra = WriteTemp("bvh_extra_bad", text);
     EXPECT_THAT(ErrorOf(bad_extra),

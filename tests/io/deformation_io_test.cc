@@ -61,6 +61,10 @@ TEST(DeformationIo, MissingArraysAreZeroAndBadInputIsNamed) {
       error_of(
           R"({"format": "deepcap deformation v1", "nodes": 1, "frames": {"0": {"T": [1, "a", 3]}}})"),
       HasSubstr("expected a number"));
+  // Issue 15: a value of the wrong type gave nlohmann's message alone, without the file.
+  EXPECT_THAT(error_of(R"({"format": 7, "nodes": 1, "frames": {}})"),
+              HasSubstr("d.json: expected JSON of the documented types (type must be string, but "
+                        "is number)"));
 }
 
 }  // namespace

@@ -80,6 +80,10 @@ TEST(LandmarksIo, BadInputNamesTheProblem) {
       HasSubstr("duplicate"));
   EXPECT_THAT(error_of("{\"landmarks\": [\n{\"name\": }]}"), HasSubstr("l.json:2"));
   EXPECT_THAT(error_of(R"({"points": []})"), HasSubstr("\"landmarks\" array"));
+  // Issue 15: a value of the wrong type gave nlohmann's message alone, without the file.
+  EXPECT_THAT(error_of(R"({"landmarks": [{"name": "x", "marker": 3}]})"),
+              HasSubstr("l.json: expected JSON of the documented types (type must be string, but "
+                        "is number)"));
 }
 
 }  // namespace

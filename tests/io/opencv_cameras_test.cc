@@ -29,6 +29,10 @@ Rig TwoCameras() {
     camera.skew = 0.1 * i;
     camera.k1 = -0.21 + 0.01 * i;
     camera.k2 = 0.034;
+    camera.p1 = 0.037 * (i == 0);  // real EasyMocap calibrations carry tangential terms and k3
+    camera.p2 = -0.012;
+    camera.k3 = 0.5;
+    camera.k4 = 0.25 * i;  // rational terms: 8 values written for camera 1 only
     camera.width = i == 0 ? 1920 : 0;
     camera.height = i == 0 ? 1080 : 0;
     camera.cam_from_world.rotation =
@@ -42,8 +46,7 @@ Rig TwoCameras() {
 void ExpectSameIntrinsics(const Camera& a, const Camera& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.K(), b.K());
-  EXPECT_EQ(a.k1, b.k1);
-  EXPECT_EQ(a.k2, b.k2);
+  EXPECT_EQ(a.DistortionCoefficients(), b.DistortionCoefficients());
   EXPECT_EQ(a.width, b.width);
   EXPECT_EQ(a.height, b.height);
   EXPECT_EQ(a.cam_from_world.rotation, b.cam_from_world.rotation);
@@ -141,7 +144,9 @@ TEST(OpenCvCamerasTest, ReadsEasyMocapFiles) {
   EXPECT_EQ(camera.cx, 640.0);
   EXPECT_EQ(camera.cy, 360.0);
   EXPECT_EQ(camera.k1, -0.1);
-  EXPECT_EQ(camera.k2, 0.02);  // p1 = 0.001 is ignored with a warning
+  EXPECT_EQ(camera.k2, 0.02);
+  EXPECT_EQ(camera.p1, 0.001);
+  EXPECT_EQ(camera.p2, 0.0);
   EXPECT_EQ(camera.width, 1280);
   EXPECT_EQ(camera.height, 720);
   // R_01 = 90 degrees about z; T in metres -> mm.
@@ -199,6 +204,62 @@ TEST(OpenCvCamerasTest, MissingKeysNameFileAndKey) {
   const std::string garbage = Write(dir + "/garbage.yml", "%YAML:1.0\n---\nK_01: [1, 2\n");
   EXPECT_THAT(error_of(garbage, extri), HasSubstr(garbage));
   EXPECT_THAT(error_of(dir + "/absent.yml", extri), HasSubstr(dir + "/absent.yml"));
+}
+
+// A public EasyMocap calibration lists 32 cameras in intri.yml and 11 in extri.yml.
+TEST(OpenCvCamerasTest, KeepsTheCamerasBothFilesName) {
+  const std::string dir = testing::TempDir("opencv_cameras_both");
+  Rig rig = TwoCameras();
+  WriteOpenCvCameras(dir + "/intri.yml", dir + "/extri.yml", rig);
+  Rig one = rig;
+  one.cameras.erase(one.cameras.begin());
+  WriteOpenCvCameras(dir + "/intri1.yml", dir + "/extri1.yml", one);
+  ::testing::internal::CaptureStderr();
+  const Rig read = ReadOpenCvCameras(dir + "/intri.yml", dir + "/extri1.yml");
+  const std::string warning = ::testing::internal::GetCapturedStderr();
+  ASSERT_EQ(read.Size(), 1);
+  EXPECT_EQ(read.cameras[0].name, "cam_b");
+  EXPECT_THAT(warning, HasSubstr("dropping cameras without extrinsics"));
+  EXPECT_THAT(warning, HasSubstr(": 01\n"));
+  // And the other way round.
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(ReadOpenCvCameras(dir + "/intri1.yml", dir + "/extri.yml").Size(), 1);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("dropping cameras"));
+}
+
+TEST(OpenCvCamerasTest, DistortionCountsAndThinPrismTermsAreChecked) {
+  const std::string dir = testing::TempDir("opencv_cameras_dist");
+  const std::string extri = Write(dir + "/extri.yml", kExtri);
+  const auto with_dist = [&](const std::string& name, int cols, const std::string& data) {
+    std::string text = kIntri;
+    text.replace(text.find("cols: 5"), 7, "cols: " + std::to_string(cols));
+    text.replace(text.find("[-0.1, 0.02, 0.001, 0.0, 0.0]"), 29, data);
+    return Write(dir + "/" + name, text);
+  };
+  const Rig eight = ReadOpenCvCameras(
+      with_dist("eight.yml", 8, "[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]"), extri);
+  EXPECT_EQ(eight.cameras[0].DistortionCoefficients(),
+            (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}));
+  const Rig four = ReadOpenCvCameras(with_dist("four.yml", 4, "[0.1, 0.2, 0.3, 0.4]"), extri);
+  EXPECT_EQ(four.cameras[0].k3, 0.0);
+  EXPECT_EQ(four.cameras[0].p2, 0.4);
+  const Rig zero_prism = ReadOpenCvCameras(
+      with_dist("zp.yml", 12, "[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0, 0, 0, 0]"), extri);
+  EXPECT_EQ(zero_prism.cameras[0].k6, 0.8);
+  const std::string prism =
+      with_dist("prism.yml", 12, "[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.01, 0, 0, 0]");
+  EXPECT_THROW(
+      {
+        try {
+          ReadOpenCvCameras(prism, extri);
+        } catch (const Error& e) {
+          EXPECT_THAT(e.what(), HasSubstr(prism + ": expected 'dist_01' without thin-prism"));
+          throw;
+        }
+      },
+      Error);
+  const std::string six = with_dist("six.yml", 6, "[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]");
+  EXPECT_THROW(ReadOpenCvCameras(six, extri), Error);
 }
 
 TEST(OpenCvCamerasTest, FailedWriteLeavesNothing) {

@@ -112,6 +112,52 @@ TEST(OpenPoseTest, SelectsPersonByIdAndByBox) {
   EXPECT_EQ(SelectPerson(nobody), -1);
 }
 
+// Issue 15: a 100 000-deep array overflowed the stack (SIGSEGV) in nlohmann's dump() while the
+// "found" text was built; a number beyond the double range and long values gave messages without
+// the file or of hundreds of KB.
+TEST(OpenPoseTest, DeepOverflowingAndLongValuesGiveShortErrorsNamingTheFile) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  for (const std::string& json :
+       {R"({"people":[{"pose_keypoints_2d":)" + deep + "}]}", R"({"people":[)" + deep + "]}",
+        R"({"people":[{"person_id":)" + deep + R"(,"pose_keypoints_2d":)" + Flat(75) + "}]}"}) {
+    const std::string message = ErrorOf(json);
+    EXPECT_THAT(message, HasSubstr("frame_000.json:1: expected JSON nested at most 100 deep"));
+    EXPECT_LT(message.size(), 200u);
+  }
+  EXPECT_THAT(ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + Flat(75, "1e309") + "}]}"),
+              HasSubstr("frame_000.json:1: expected valid JSON (number overflow parsing '1e309')"));
+  std::string many = "[" + std::string(800000, ' ') + "\"x\"";
+  for (int i = 0; i < 1000; ++i) many += ",\"\\u0007" + std::string(100, 'y') + "\"";
+  const std::string first74 = Flat(74).substr(0, Flat(74).size() - 1);  // without its ']'
+  const std::string message =
+      ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + first74 + "," + many + "]]}]}");
+  EXPECT_THAT(message, HasSubstr("frame_000.json: expected people[0].pose_keypoints_2d[74] as a "
+                                 "number, found '[\"x\",\"\\u0007yyy"));
+  EXPECT_LT(message.size(), 200u);
+}
+
+// Issue 15: a keypoint of -1e308 was read as it stood (garbage detections, an infinite box in
+// SelectPerson). Degenerate detector output reads as no detection (see openpose.h).
+TEST(OpenPoseTest, DegenerateKeypointsReadAsMissingDetections) {
+  std::string flat = "[-1e308,5,0.9, 1e8,5,0.9, 5,-2e7,0.8, 10,20,-0.5, 30,40,0.7";
+  for (int k = 5; k < kBody25Count; ++k) flat += ",1,2,0.5";
+  flat += "]";
+  const std::vector<PersonKeypoints> people =
+      ParseOpenPoseJson("x.json", R"({"people":[{"pose_keypoints_2d":)" + flat + "}]}");
+  ASSERT_EQ(people.size(), 1u);
+  const std::vector<Eigen::Vector3d>& k = people[0].keypoints;
+  EXPECT_EQ(k[0], Eigen::Vector3d::Zero());  // |x| > 1e7 px
+  EXPECT_EQ(k[1], Eigen::Vector3d::Zero());
+  EXPECT_EQ(k[2], Eigen::Vector3d::Zero());
+  EXPECT_EQ(k[3], Eigen::Vector3d(10, 20, 0));  // a negative confidence is 0
+  EXPECT_EQ(k[4], Eigen::Vector3d(30, 40, 0.7));
+  EXPECT_EQ(k[5], Eigen::Vector3d(1, 2, 0.5));
+  // Within the bound, keypoints are kept as detected.
+  const std::vector<PersonKeypoints> edge =
+      ParseOpenPoseJson("x.json", R"({"people":[{"pose_keypoints_2d":)" + Flat(75, "-1e7") + "}]}");
+  EXPECT_EQ(edge[0].keypoints[0], Eigen::Vector3d(-1e7, -1e7, 0));
+}
+
 TEST(OpenPoseTest, BadInputs) {
   EXPECT_THAT(ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + Flat(74) + "}]}"),
               HasSubstr("frame_000.json: expected people[0].pose_keypoints_2d with 75 numbers, "

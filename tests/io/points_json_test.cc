@@ -53,5 +53,30 @@ TEST(PointsJson, BadInput) {
   EXPECT_THROW(ParseFramePoints("p.json", "{"), Error);
 }
 
+// Issue 15: a point of -1e308 was read as it stood (eval then printed "-" and wrote null).
+TEST(PointsJson, RefusesAbsurdCoordinatesByFrameAndName) {
+  const auto error_of = [](const std::string& contents) {
+    try {
+      ParseFramePoints("p.json", contents);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error_of(R"({"3": {"head": [1, 2, 3], "l_hand": [0, -1e308, 0]}})"),
+              HasSubstr("p.json: frame 3, 'l_hand': expected coordinates within +-1e7 mm, found "
+                        "'[0,-1e+308,0]'"));
+  EXPECT_THAT(error_of(R"({"3": {"head": [1e7, -1e7, 2e7]}})"),
+              HasSubstr("p.json: frame 3, 'head': expected coordinates within +-1e7 mm"));
+  EXPECT_EQ(error_of(R"({"3": {"head": [1e7, -1e7, 0]}})"), "no error");
+  EXPECT_THAT(error_of(R"({"3": {"head": [1, 1e309, 3]}})"),
+              HasSubstr("p.json:1: expected valid JSON (number overflow parsing '1e309')"));
+  // Names from the file are shown printable and short.
+  const std::string message =
+      error_of("{\"3\": {\"\\u0001" + std::string(100000, 'x') + "\": [1, 2]}}");
+  EXPECT_THAT(message, HasSubstr("p.json: frame 3, '\\x01xxx"));
+  EXPECT_LT(message.size(), 200u);
+}
+
 }  // namespace
 }  // namespace deepcap

@@ -126,6 +126,7 @@ void WriteTinySequence(const std::string& dir) {
 TEST(SequenceInfoTest, RoundTripIsExact) {
   SequenceInfo info = TwoCameraInfo();
   info.landmarks = "/abs/landmarks.json";
+  info.graph = "graph.json";
   info.fps = 29.97;
   info.frames = {0, 7, 2, 100000};
   info.seed = 1234567890123;
@@ -135,6 +136,7 @@ TEST(SequenceInfoTest, RoundTripIsExact) {
   const SequenceInfo read = ReadSequenceInfo(path);
   EXPECT_EQ(read.character, info.character);
   EXPECT_EQ(read.landmarks, info.landmarks);
+  EXPECT_EQ(read.graph, info.graph);
   EXPECT_EQ(read.fps, info.fps);
   EXPECT_EQ(read.frames, info.frames);
   EXPECT_EQ(read.cameras, info.cameras);
@@ -149,6 +151,7 @@ TEST(SequenceInfoTest, RoundTripIsExact) {
   WriteSequenceInfo(path, TwoCameraInfo());
   const SequenceInfo plain = ReadSequenceInfo(path);
   EXPECT_EQ(plain.landmarks, "");
+  EXPECT_EQ(plain.graph, "");
   EXPECT_TRUE(plain.recipe.is_null());
   EXPECT_THAT(ReadFileToString(path), HasSubstr("\"landmarks\": null"));
   int files = 0;
@@ -227,6 +230,40 @@ TEST(SequenceInfoTest, BadInputIsNamed) {
   EXPECT_FALSE(fs::exists(dir + "/sequence.json"));
 }
 
+// Issue 15: a 100 000-deep array under "frames", "cameras", "character" or "units" overflowed the
+// stack (SIGSEGV) in nlohmann's dump() while the "found" text was built; long or binary values
+// made messages of hundreds of KB with raw bytes.
+TEST(SequenceInfoTest, DeepLongAndBinaryValuesGiveShortOneLineErrors) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string head = R"({"format": "deepcap sequence v1", )";
+  const std::string tail = R"("character": "c", "fps": 25, "frames": [0], "cameras": ["a"]})";
+  for (const char* key : {"frames", "cameras", "character", "units"}) {
+    const std::string message = InfoErrorOf(head + "\n\"" + key + "\": " + deep + ", " + tail);
+    EXPECT_THAT(message, HasSubstr("seq/sequence.json:2: expected JSON nested at most 100 deep, "
+                                   "found '[ at depth 101'"))
+        << key;
+    EXPECT_LT(message.size(), 200u) << key;
+  }
+  std::string many = "[1";
+  for (int i = 0; i < 200000; ++i) many += ",1";
+  many += "]";
+  const std::string long_units = "\"" + std::string(800000, 'm') + "\"";
+  const std::string binary = "\"\\u0001\\u00ff\xc3\xa9\\n\"";
+  for (const std::string& units : {many, long_units, binary}) {
+    const std::string message =
+        InfoErrorOf(head + tail.substr(0, tail.size() - 1) + R"(, "units": )" + units + "}");
+    EXPECT_THAT(message, HasSubstr("seq/sequence.json: expected \"units\": \"mm\", found "));
+    EXPECT_LT(message.size(), 200u);
+    for (char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << message;
+  }
+  EXPECT_THAT(InfoErrorOf(head + tail.substr(0, tail.size() - 1) + R"(, "units": )" + binary + "}"),
+              HasSubstr("found \"\\u0001\\u00ff\\u00e9\\n\""));
+  // A number beyond the double range names the file and the line (nlohmann alone names neither).
+  EXPECT_THAT(InfoErrorOf(head + "\n\"fps\": 1e309, " + tail.substr(tail.find("\"frames"))),
+              HasSubstr("seq/sequence.json:2: expected valid JSON (number overflow parsing "
+                        "'1e309')"));
+}
+
 TEST(SequenceTest, TinySyntheticSequenceRoundTrip) {
   const std::string dir = testing::TempDir("sequence_tiny");
   WriteTinySequence(dir);
@@ -292,6 +329,33 @@ TEST(SequenceTest, TinySyntheticSequenceRoundTrip) {
   EXPECT_EQ(deformation.frames.at(3).translation, Eigen::Vector3d(1, 2, 3));
   const MeshSequence meshes = sequence.ReadGroundTruthMeshes(2);
   EXPECT_EQ(meshes.frames[0][1], Eigen::Vector3d(4, 5, 6));
+}
+
+TEST(SequenceTest, PathsAreRelativeInsideOneTreeAndAbsoluteAcrossTrees) {
+  EXPECT_EQ(PathForSequence("/work/out/seq", "/work/shared/ddc/ddc.character"),
+            "../../shared/ddc/ddc.character");
+  EXPECT_EQ(PathForSequence("/work/out/seq", "/work/out/seq/char/c.character"), "char/c.character");
+  EXPECT_EQ(PathForSequence("/work/out/seq", "/usr/share/assimp/models/X/BCN_Epileptic.X"),
+            "/usr/share/assimp/models/X/BCN_Epileptic.X");
+  EXPECT_EQ(PathForSequence("/work/seq", ""), "");
+}
+
+// A sequence copied elsewhere together with its character still opens (its paths are relative).
+TEST(SequenceTest, MovedTreeKeepsItsCharacter) {
+  const std::string root = testing::TempDir("sequence_moved");
+  SequenceInfo info = TwoCameraInfo();
+  info.character = root + "/tree/characters/person.character";
+  info.graph = root + "/tree/characters/graph.json";
+  CreateSequenceLayout(root + "/tree/seq", info, SmallRig());
+  const SequenceInfo written = ReadSequenceInfo(sequence_layout::InfoPath(root + "/tree/seq"));
+  EXPECT_EQ(written.character, "../characters/person.character");
+  EXPECT_EQ(written.graph, "../characters/graph.json");
+  fs::rename(root + "/tree", root + "/moved");
+  const Sequence moved = Sequence::Open(root + "/moved/seq");
+  EXPECT_EQ(fs::path(moved.CharacterPath()).lexically_normal(),
+            fs::path(root + "/moved/characters/person.character"));
+  EXPECT_EQ(fs::path(moved.GraphPath()).lexically_normal(),
+            fs::path(root + "/moved/characters/graph.json"));
 }
 
 TEST(SequenceTest, CameraSubsetsKeepInfoOrder) {

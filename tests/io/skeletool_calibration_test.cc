@@ -60,7 +60,7 @@ void ExpectSameRig(const Rig& a, const Rig& b) {
     EXPECT_EQ(x.cx, y.cx);
     EXPECT_EQ(x.cy, y.cy);
     EXPECT_EQ(x.skew, y.skew);
-    EXPECT_EQ(x.k1, y.k1);
+    EXPECT_EQ(x.DistortionCoefficients(), y.DistortionCoefficients());
     EXPECT_EQ(x.k2, y.k2);
     EXPECT_EQ(x.sensor_width_mm, y.sensor_width_mm);
     EXPECT_EQ(x.sensor_height_mm, y.sensor_height_mm);
@@ -84,6 +84,7 @@ Rig SyntheticRig() {
     camera.skew = c == 2 ? 0.25 : 0.0;
     camera.k1 = -0.1 * c;
     camera.k2 = c == 1 ? 0.01 : 0.0;
+    if (c == 2) camera.SetDistortionCoefficients({-0.2, 0.05, 0.037, -0.01, 0.3, 0.1, 0, 0.02});
     camera.sensor_width_mm = 14.1864;
     camera.sensor_height_mm = 10.3776;
     const double angle = 2.0 * M_PI * c / 3.0;
@@ -169,6 +170,9 @@ TEST(SkeletoolCalibration, RoundTripIsExact) {
   WriteSkeletoolCalibration(dir + "/rig.calibration", rig);
   const std::string written = ReadFileToString(dir + "/rig.calibration");
   EXPECT_EQ(written.rfind("Skeletool Camera Calibration File V1.0\n", 0), 0u);
+  // The full model is written for the camera that needs it only (cam2).
+  EXPECT_EQ(written.find("distortion"), written.rfind("distortion"));
+  EXPECT_GT(written.find("distortion"), written.find("name          cam2"));
   const Rig again = ReadSkeletoolCalibration(dir + "/rig.calibration");
   ExpectSameRig(rig, again);
   // Projections agree to the bit as well.
@@ -231,6 +235,37 @@ TEST(SkeletoolCalibration, WrongCount) {
                     HasSubstr("found '17 numbers'")));
   EXPECT_THAT(ParseError(Replace(kCalibration, "size        1285 940", "size 1285")),
               AllOf(HasSubstr("rig.calibration:4:"), HasSubstr("'size WIDTH HEIGHT'")));
+}
+
+// Issue 15: a NaN focal length or translation, radial 1e308, and fx <= 0 were accepted and
+// projected NaN or garbage.
+TEST(SkeletoolCalibration, RefusesDegenerateCameras) {
+  EXPECT_THAT(ParseError(Replace(kCalibration, "766.25", "nan")),
+              HasSubstr("rig.calibration:6: expected 16 numbers after 'intrinsic' (a finite "
+                        "number), found 'nan'"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "1 0 0 4800", "1 0 0 NaN")),
+              HasSubstr("rig.calibration:7: expected 16 numbers after 'extrinsic' (a finite "
+                        "number), found 'NaN'"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "1 0 0 4800", "1 0 0 inf")),
+              HasSubstr("rig.calibration:7: expected 16 numbers after 'extrinsic' (a finite"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "radial      -0.125", "radial      1e308")),
+              HasSubstr("rig.calibration:8: expected radial distortion coefficients within +-1e6, "
+                        "found '1e+308'"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "radial      0\n", "radial      0 -2e6\n")),
+              HasSubstr("rig.calibration:15: expected radial distortion coefficients within"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "radial      0\n",
+                                 "radial      0\n  distortion 0 0 0 0 0 1e300 0 0\n")),
+              HasSubstr("rig.calibration:16: expected distortion coefficients within +-1e6"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "766.25", "0")),
+              HasSubstr("rig.calibration:6: expected positive focal lengths fx, fy (pixels) in the "
+                        "intrinsic matrix, found 'fx 0, fy 765.75'"));
+  EXPECT_THAT(ParseError(Replace(kCalibration, "0 0 510 240", "0 0 -510 240")),
+              HasSubstr("rig.calibration:13: expected positive focal lengths fx, fy (pixels) in "
+                        "the intrinsic matrix, found 'fx 500, fy -510'"));
+  // Real strong terms stay readable (OpenCV fits give k2 = -7 and rational terms of hundreds).
+  EXPECT_NO_THROW(ParseSkeletoolCalibration(
+      "rig.calibration", Replace(kCalibration, "radial      0\n",
+                                 "radial      0\n  distortion 0.5 -7 0 0 3 400 -250 90\n")));
 }
 
 TEST(SkeletoolCalibration, OtherBadInput) {

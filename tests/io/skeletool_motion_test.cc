@@ -93,7 +93,7 @@ TEST(SkeletoolMotion, CrlfAndLfParseIdentically) {
 TEST(SkeletoolMotion, RoundTripIsExact) {
   const std::string dir = testing::TempDir("skeletool_motion");
   Motion motion;
-  motion.frame_ids = {3, 4, -1};
+  motion.frame_ids = {3, 4, 0};
   Eigen::VectorXd awkward(6);
   awkward << 0.1 + 0.2, 1.0 / 3.0, -1e-300, std::numeric_limits<double>::denorm_min(), 1e300, -0.0;
   motion.frames = {awkward, Eigen::VectorXd::Constant(6, 2.5),
@@ -143,6 +143,37 @@ TEST(SkeletoolMotion, BadNumbers) {
               AllOf(HasSubstr("small.motion:3:"), HasSubstr("frame index"), HasSubstr("'x'")));
   // Integral decimals are accepted as frame indices.
   EXPECT_EQ(ParseSkeletoolMotion("m", "Skeletool Motion File V1.0\n5.0 1 2\n").frame_ids[0], 5);
+}
+
+// Issue 15: NaN, inf and out-of-range DOF values were read as NaN and posed garbage.
+TEST(SkeletoolMotion, RefusesNonFiniteDofValues) {
+  for (const char* bad : {"nan", "NaN", "-inf", "inf", "infinity", "1e309"}) {
+    EXPECT_THAT(ParseError(std::string("Skeletool Motion File V1.0\n0 1 2\n1 1 ") + bad + "\n"),
+                AllOf(HasSubstr("small.motion:3: expected DOF value (a finite number), found '"),
+                      HasSubstr(std::string(bad) + "'")));
+  }
+}
+
+// Issue 15: a repeated or negative frame index was accepted.
+TEST(SkeletoolMotion, RefusesRepeatedAndNegativeFrameIndices) {
+  EXPECT_THAT(ParseError(std::string(kMotion) + "1 0 0 0\n"),
+              HasSubstr("small.motion:5: expected a frame index not used by an earlier line, "
+                        "found '1'"));
+  EXPECT_THAT(ParseError(std::string(kMotion) + "-3 0 0 0\n"),
+              HasSubstr("small.motion:5: expected a frame index >= 0, found '-3'"));
+}
+
+// Issue 15: the rest pose (ddc.motion, read by the character) with a NaN DOF was accepted.
+TEST(SkeletoolMotion, RefusesNanInTheDdcRestPose) {
+  const std::string rest = testing::DdcPath("ddc.motion");
+  DEEPCAP_REQUIRE_FILE(rest);
+  std::string text = ReadFileToString(rest);
+  // The first DOF value of line 2 (after the frame index).
+  size_t at = text.find_first_not_of(" \t", text.find('\n') + 1);
+  at = text.find_first_not_of(" \t", text.find_first_of(" \t", at));
+  text.replace(at, text.find_first_of(" \t\r\n", at) - at, "nan");
+  EXPECT_THAT(ParseError(text), HasSubstr("small.motion:2: expected DOF value (a finite number), "
+                                          "found 'nan'"));
 }
 
 }  // namespace

@@ -307,6 +307,33 @@ TEST(SkeletoolSkeleton, BadNumber) {
               AllOf(HasSubstr("small.skeleton:16:"), HasSubstr("upper DOF limit")));
 }
 
+// Issue 15: a NaN joint offset or DOF weight was read and posed NaN.
+TEST(SkeletoolSkeleton, RefusesNonFiniteNumbers) {
+  EXPECT_THAT(ParseError(Replace(kSmallSkeleton, "Root_ry 10 0 0", "Root_ry nan 0 0")),
+              HasSubstr("small.skeleton:5: expected joint offset (a finite number), found 'nan'"));
+  EXPECT_THAT(ParseError(Replace(kSmallSkeleton, "Arm_ry 0.25", "Arm_ry inf")),
+              HasSubstr("small.skeleton:21: expected DOF weight (a finite number), found 'inf'"));
+  EXPECT_THAT(
+      ParseError(Replace(kSmallSkeleton, "Hand Arm point 1 2 3", "Hand Arm point 1 2 -inf")),
+      HasSubstr("small.skeleton:8: expected marker offset (a finite number)"));
+  // The shared DDC skeleton, one offset made NaN.
+  const std::string path = testing::DdcPath("ddc.skeleton");
+  DEEPCAP_REQUIRE_FILE(path);
+  std::string text = ReadFileToString(path);
+  const size_t joints = text.find("joints:");
+  ASSERT_NE(joints, std::string::npos);
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + joints, '\n')) + 1;
+  // Line `line` is the first joint: name type parent ox ...; its ox becomes NaN.
+  size_t at = text.find('\n', joints) + 1;
+  for (int field = 0; field < 3; ++field)
+    at =
+        text.find_first_not_of(" \t", text.find_first_of(" \t", text.find_first_not_of(" \t", at)));
+  text.replace(at, text.find_first_of(" \t", at) - at, "NaN");
+  EXPECT_THAT(ParseError(text),
+              HasSubstr("small.skeleton:" + std::to_string(line) +
+                        ": expected joint offset (a finite number), found 'NaN'"));
+}
+
 TEST(SkeletoolSkeleton, WrongCount) {
   // One joint announced too many: the markers line is read as joint 5.
   EXPECT_THAT(ParseError(Replace(kSmallSkeleton, "joints: 4", "joints: 5")),

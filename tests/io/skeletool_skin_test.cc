@@ -200,6 +200,53 @@ TEST(SkeletoolSkin, BadNumber) {
               AllOf(HasSubstr("small.skin:6:"), HasSubstr("bone index (an integer)")));
 }
 
+// Issue 15: one malformed weight in a glued file (the DDC writer's) was reported at the first line
+// with an exponent weight, not at its own line: the file was no longer recognised as glued.
+TEST(SkeletoolSkin, MalformedWeightOfAGluedFileIsReportedAtItsLine) {
+  std::string glued =
+      "Skeletool character skinning file V1.0\nbones:\nRoot Spine Arm\nvertex weights:\n";
+  for (int i = 0; i < 12; ++i) {
+    const std::string v = std::to_string(i);
+    glued += v + " 0 0.25" + v + " 1 1.5e-05" + v + " 2 0.749985\n";  // line 5 + i
+  }
+  const Skeleton skeleton = SmallSkeleton();
+  EXPECT_NO_THROW(ParseSkeletoolSkin("glued.skin", glued, skeleton));
+  EXPECT_THAT(ParseError(Replace(glued, "0.258", "0.2x8")),
+              HasSubstr("small.skin:13: expected skin weight (a finite number) followed by the "
+                        "vertex index 8, found '0.2x8'"));
+  EXPECT_THAT(ParseError(Replace(glued, "0.258", "0.25")),
+              HasSubstr("small.skin:13: expected skin weight (a number) followed by the vertex "
+                        "index 8, as everywhere else in this file, found '0.25'"));
+  EXPECT_THAT(ParseError(Replace(glued, "1.5e-059", "nan9")),
+              HasSubstr("small.skin:14: expected skin weight (a finite number) followed by the "
+                        "vertex index 9, found 'nan9'"));
+  // The same in the shared DDC skin: vertex 995 is line 1000.
+  const std::string skeleton_path = testing::DdcPath("ddc.skeleton");
+  const std::string path = testing::DdcPath("ddc.skin");
+  DEEPCAP_REQUIRE_FILE(skeleton_path);
+  DEEPCAP_REQUIRE_FILE(path);
+  const Skeleton ddc = ReadSkeletoolSkeleton(skeleton_path);
+  const std::string text = ReadFileToString(path);
+  for (const char* bad : {"0.3x5375995", "oops"}) {
+    try {
+      ParseSkeletoolSkin(
+          "ddc.skin", Replace(text, "995 4 0.375375995", std::string("995 4 ") + bad), ddc, 5514);
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), AllOf(HasSubstr("ddc.skin:1000: expected skin weight"),
+                                  HasSubstr("found '" + std::string(bad) + "'")));
+    }
+  }
+}
+
+// Issue 15: a NaN weight in a spaced file was read as NaN.
+TEST(SkeletoolSkin, RefusesNonFiniteWeights) {
+  EXPECT_THAT(ParseError(Replace(kSkin, "2 0.75", "2 nan")),
+              HasSubstr("small.skin:6: expected skin weight (a finite number), found 'nan'"));
+  EXPECT_THAT(ParseError(Replace(kSkin, "0 0.2\n", "0 -inf\n")),
+              HasSubstr("small.skin:7: expected skin weight (a finite number), found '-inf'"));
+}
+
 TEST(SkeletoolSkin, WrongCount) {
   EXPECT_THAT(ParseError(kSkin, 2),
               AllOf(HasSubstr("small.skin:7:"), HasSubstr("no more than 2 vertex weight lines")));

@@ -24,6 +24,12 @@ Camera RandomCamera(std::mt19937* rng, bool distortion) {
   if (distortion) {
     camera.k1 = 0.2 * u(*rng);
     camera.k2 = 0.05 * u(*rng);
+    camera.p1 = 0.01 * u(*rng);
+    camera.p2 = 0.01 * u(*rng);
+    camera.k3 = 0.02 * u(*rng);
+    camera.k4 = 0.05 * u(*rng);
+    camera.k5 = 0.02 * u(*rng);
+    camera.k6 = 0.01 * u(*rng);
   }
   const Eigen::Vector3d axis = Eigen::Vector3d(u(*rng), u(*rng), u(*rng)).normalized();
   camera.cam_from_world.rotation = Eigen::AngleAxisd(0.5 * u(*rng), axis).matrix();
@@ -53,7 +59,7 @@ TEST(CameraTest, ProjectAgreesWithOpenCv) {
     const cv::Mat tvec = (cv::Mat_<double>(3, 1) << t[0], t[1], t[2]);
     const cv::Mat k =
         (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-    const cv::Mat dist = (cv::Mat_<double>(1, 5) << camera.k1, camera.k2, 0, 0, 0);
+    const cv::Mat dist(camera.DistortionCoefficients(), true);  // all 8, OpenCV's order
     std::vector<cv::Point2d> cv_pixels;
     cv::projectPoints(cv_points, rvec, tvec, k, dist, cv_pixels);
     for (size_t i = 0; i < points.size(); ++i) {
@@ -76,6 +82,60 @@ TEST(CameraTest, RayThroughProjectionPassesThroughPoint) {
       EXPECT_GT(ray.dot(to_point), 0);  // in front, not behind
       const double distance = (to_point - ray.dot(to_point) * ray).norm();
       EXPECT_LT(distance, 1e-6) << "trial " << trial << " k1 " << camera.k1;
+    }
+  }
+}
+
+// EasyMocap calibrations carry strong terms (k2 down to -7.1, |p1|, |p2| up to 0.037): inside
+// the region where the model is invertible, Unproject inverts Distort to 1e-10.
+TEST(CameraTest, UnprojectInvertsStrongDistortion) {
+  Camera camera;
+  camera.fx = camera.fy = 1200;
+  camera.cx = 640;
+  camera.cy = 360;
+  camera.SetDistortionCoefficients({0.6, -7.1, 0.037, -0.03, 9.0});
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 1.0);
+    const Eigen::Vector2d n = camera.Unproject(camera.ProjectFromCamera<double>(p));
+    EXPECT_NEAR(n[0], p[0], 1e-10) << i;
+    EXPECT_NEAR(n[1], p[1], 1e-10) << i;
+  }
+}
+
+TEST(CameraTest, DistortionCoefficientsRoundTripInOpenCvOrder) {
+  Camera camera;
+  camera.SetDistortionCoefficients({1, 2, 3, 4, 5, 6, 7, 8});
+  EXPECT_EQ(camera.k1, 1);
+  EXPECT_EQ(camera.p1, 3);
+  EXPECT_EQ(camera.k3, 5);
+  EXPECT_EQ(camera.k6, 8);
+  EXPECT_EQ(camera.DistortionCoefficients(), (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8}));
+  camera.SetDistortionCoefficients({0.1, 0.2, 0.3, 0.4});
+  EXPECT_EQ(camera.DistortionCoefficients(), (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0, 0, 0, 0}));
+  EXPECT_TRUE(camera.HasDistortion());
+  camera.SetDistortionCoefficients({});
+  EXPECT_FALSE(camera.HasDistortion());
+  EXPECT_THROW(camera.SetDistortionCoefficients({1, 2, 3}), std::invalid_argument);
+}
+
+TEST(CameraTest, ProjectJacobianMatchesAutodiff) {
+  using Jet = ceres::Jet<double, 3>;
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Camera camera = RandomCamera(&rng, true);
+    for (const Eigen::Vector3d& point : RandomPoints(&rng, 10)) {
+      Vector3<Jet> point_jet;
+      for (int k = 0; k < 3; ++k) point_jet[k] = Jet(point[k], k);
+      const Eigen::Matrix<Jet, 2, 1> pixel_jet = camera.Project(point_jet);
+      const Eigen::Matrix<double, 2, 3> jacobian = camera.ProjectJacobian(point);
+      for (int r = 0; r < 2; ++r) {
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_NEAR(jacobian(r, k), pixel_jet[r].v[k], 1e-9 * (1 + std::abs(jacobian(r, k))))
+              << "trial " << trial << " row " << r << " coordinate " << k;
+        }
+      }
     }
   }
 }

@@ -34,7 +34,7 @@ TEST(SynthRecipe, ShippedRecipesReadWithPathsResolvedBesideThem) {
   const SynthRecipe bcn = ReadSynthRecipe(testing::SourcePath("datasets/cmu_bcn_studio.json"));
   EXPECT_THAT(bcn.motions.at("train"), HasSubstr("01_01.bvh"));
   EXPECT_THAT(bcn.motions.at("test"), HasSubstr("01_03.bvh"));
-  EXPECT_THAT(bcn.retarget_map, HasSubstr("datasets/retarget/cmu_to_bcn_epileptic.json"));
+  EXPECT_EQ(bcn.retarget_map, "");  // picked from each BVH's joint names
   EXPECT_EQ(bcn.keypoint_noise_px, 3.0);
   EXPECT_EQ(bcn.keypoint_swap_rate, 0.01);
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "io/character_io.h"
 #include "io/openpose.h"
@@ -109,6 +110,48 @@ TEST(Synthesizer, DefaultSecondaryMotionCostsTheSkinnedSurfaceThreeIouPoints) {
   options.out = dir + "/seq";
   const SynthStats stats = RunSynth(options, nullptr);
   EXPECT_GE(stats.skinned_iou_loss_percent, 3.0);
+}
+
+// The green-screen recipe: an uneven, noisy screen behind the person, a clean plate per camera,
+// no green on the untextured character, spill only near its outline; and a BVH motion whose
+// retargeting map comes from its joint names.
+TEST(Synthesizer, GreenScreenWithCleanPlatesAndNoGreenOnThePerson) {
+  DEEPCAP_REQUIRE_FILE(testing::AssimpModelPath("X/BCN_Epileptic.X"));
+  DEEPCAP_REQUIRE_FILE(testing::AssimpModelPath("BVH/01_03.bvh"));
+  const std::string dir = testing::TempDir("synth_green_screen");
+  SynthOptions options;
+  options.recipe = testing::SourcePath("datasets/cmu_bcn_greenscreen.json");
+  options.frames = "100:102";
+  options.cameras = 2;
+  options.out = dir + "/seq";
+  const SynthStats stats = RunSynth(options, nullptr);
+  EXPECT_NE(stats.retarget_map.find("cmu_to_bcn_epileptic.json"), std::string::npos);
+  const Sequence sequence = Sequence::Open(options.out);
+  for (int c = 0; c < 2; ++c) {
+    const cv::Mat plate = cv::imread(CleanPlatePath(options.out, sequence.rig().cameras[c].name));
+    ASSERT_FALSE(plate.empty());
+    const cv::Mat image = sequence.ReadImage(c, 101), mask = sequence.ReadMask(c, 101);
+    cv::Mat outside = mask == 0, difference;
+    cv::absdiff(image, plate, difference);
+    // The plate is the screen the image shows, up to the noise of each (3 levels) and the JPEG.
+    EXPECT_LT(cv::mean(difference, outside)[1], 5.0);
+    cv::Scalar mean, spread;
+    cv::meanStdDev(plate, mean, spread);
+    EXPECT_GT(spread[1], 8.0);  // not a flat colour
+    // Inside the person, 4 pixels or more from the outline (beyond most of the spill), no pixel
+    // is as green as half the screen.
+    cv::Mat inner;
+    cv::erode(mask, inner, cv::Mat::ones(9, 9, CV_8U));
+    int green = 0;
+    for (int y = 0; y < image.rows; ++y) {
+      for (int x = 0; x < image.cols; ++x) {
+        if (!inner.at<uchar>(y, x)) continue;
+        const cv::Vec3b p = image.at<cv::Vec3b>(y, x), s = plate.at<cv::Vec3b>(y, x);
+        green += (p[1] - std::max(p[0], p[2])) > 0.5 * (s[1] - std::max(s[0], s[2]));
+      }
+    }
+    EXPECT_LT(green, 0.002 * cv::countNonZero(inner)) << c;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Builds the readers' libFuzzer targets (ASan + UBSan, clang) into build-fuzz/ and runs each for
+# SECONDS (default 60) on its corpus: the checked-in seeds (tests/fuzz/corpus/<target>/), plus,
+# when present, the shared DDC files and assimp-testmodels' BVH files (copied into the working
+# corpus, never into the project). Prints executions, coverage and findings per target; fails on
+# any crash, leak, sanitizer report or input slower than 1 s. Findings: build-fuzz/findings/.
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (after scripts/setup.sh; installs clang-14 and
+# libfuzzer-14-dev). FUZZ_SEED=N makes runs repeatable (default 0: random); FUZZ_SKIP="a b"
+# leaves targets out.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+packages=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# The project's own packages come from scripts/setup.sh (CI has run it before).
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DDEEPCAP_FUZZ=ON > build-fuzz.log 2>&1 || { tail -20 build-fuzz.log; exit 1; }
+cmake --build build-fuzz --target fuzzers -j"$(nproc)" >> build-fuzz.log 2>&1 ||
+  { tail -30 build-fuzz.log; exit 1; }
+
+shared=../shared/data/ddc
+models=/usr/share/assimp/models
+# Extra seeds per target from data beside the project (small files only: libFuzzer's -max_len).
+extra_seeds() {
+  case "$1" in
+    skeletool_skeleton) echo "$shared/ddc.skeleton" ;;
+    skeletool_motion) echo "$shared/ddc.motion" ;;
+    bvh) echo "$models/BVH/Boxing_Toes.bvh" ;;
+    obj) echo "$shared/ddc_graph.obj" ;;
+  esac
+}
+
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  for f in tests/fuzz/*_fuzzer.cc; do
+    t=$(basename "$f" _fuzzer.cc)
+    case " ${FUZZ_SKIP:-} " in *" $t "*) echo "fuzz: skipping $t (FUZZ_SKIP)" ;; *) targets+=("$t") ;; esac
+  done
+fi
+mkdir -p build-fuzz/findings
+status=0
+printf "%-22s %12s %8s %8s  %s\n" target executions cov ft result
+for t in "${targets[@]}"; do
+  corpus=build-fuzz/corpus/$t
+  mkdir -p "$corpus"
+  [ -d "tests/fuzz/corpus/$t" ] && cp -n tests/fuzz/corpus/"$t"/* "$corpus"/ 2> /dev/null || true
+  for f in $(extra_seeds "$t"); do [ -f "$f" ] && cp -n "$f" "$corpus/" 2> /dev/null || true; done
+  log=build-fuzz/findings/$t.log
+  set +e
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "build-fuzz/bin/${t}_fuzzer" "$corpus" -max_total_time="$seconds" -timeout=1 \
+    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -seed="${FUZZ_SEED:-0}" \
+    -artifact_prefix="build-fuzz/findings/${t}-" > "$log" 2>&1
+  rc=$?
+  set -e
+  runs=$(grep -o "stat::number_of_executed_units: *[0-9]*" "$log" | grep -o "[0-9]*$" || echo 0)
+  cov=$(grep -E "^#[0-9]+" "$log" | tail -1 | grep -o "cov: [0-9]*" | grep -o "[0-9]*" || echo -)
+  ft=$(grep -E "^#[0-9]+" "$log" | tail -1 | grep -o "ft: [0-9]*" | grep -o "[0-9]*" || echo -)
+  result=ok
+  if [ $rc -ne 0 ]; then
+    result="FINDING (rc $rc): $(grep -m1 -E "ERROR|runtime error|Timeout|deadly signal" "$log" | cut -c1-100)"
+    status=1
+  fi
+  printf "%-22s %12s %8s %8s  %s\n" "$t" "${runs:-0}" "$cov" "$ft" "$result"
+done
+exit $status
