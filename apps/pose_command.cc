@@ -19,6 +19,7 @@
 #include "io/graph_io.h"
 #include "io/mesh_frames.h"
 #include "io/points_json.h"
+#include "io/retarget.h"
 #include "io/skeletool_meshes.h"
 #include "io/skeletool_motion.h"
 #include "layers/deformation_layer.h"
@@ -45,6 +46,8 @@ DEFINE_string(mean_pose_of, "",
               "(the mean-pose floor of a monocular evaluation)");
 DEFINE_string(skinning, "dqs", "skinning without a graph: dqs or lbs");
 
+DECLARE_string(retarget_map);
+
 namespace deepcap {
 namespace {
 
@@ -68,9 +71,11 @@ int RunPose() {
     if (motion_ext == ".motion") {
       motion = ReadSkeletoolMotion(FLAGS_motion, skeleton.NumDofs());
     } else if (motion_ext == ".bvh") {
-      throw Error(FLAGS_motion +
-                  ": posing a character with a BVH needs retargeting; "
-                  "run without --character to pose the BVH's own skeleton");
+      // Retargeted with the shipped map its joint names select (CMU, Vicon/MotionBuilder,
+      // Mixamo), or --retarget_map.
+      std::string map_used;
+      motion = RetargetBvhFile(FLAGS_motion, *character, FLAGS_retarget_map, &map_used);
+      std::fprintf(stderr, "pose: %s retargeted with %s\n", FLAGS_motion.c_str(), map_used.c_str());
     } else {
       motion = ReadAssimpAnimation(FLAGS_motion, *character);
     }

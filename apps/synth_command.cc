@@ -19,8 +19,8 @@ DEFINE_string(
 DEFINE_int64(seed, -1, "random seed (-1: the recipe's)");
 DEFINE_int32(threads, 0, "worker threads (0: all cores)");
 DEFINE_string(retarget_map, "",
-              "a BVH motion's joint map (datasets/retarget/*.json; default: the recipe's, else the "
-              "shipped map its joint names call for)");
+              "synth, pose: a BVH motion's joint map (datasets/retarget/*.json; default: the "
+              "recipe's, else the shipped map its joint names call for)");
 DECLARE_string(motion);
 DECLARE_string(frames);
 DECLARE_string(out);

@@ -12,6 +12,8 @@
 #include "core/text_file.h"
 #include "io/mesh_io.h"
 
+#include <cmath>
+
 namespace deepcap {
 namespace {
 
@@ -262,8 +264,9 @@ Mesh ReadPly(const std::string& path) {
       PlyElement element;
       element.name = std::string(tokens[1]);
       double count;
-      if (!ParseDouble(tokens[2], &count) || count < 0 || count != static_cast<long long>(count) ||
-          count > 2e9)
+      // The range first: casting a double beyond long long is undefined (found by fuzzing).
+      if (!ParseDouble(tokens[2], &count) || !(count >= 0 && count <= 2e9) ||
+          count != std::floor(count))
         HeaderFail(path, line_number, "an element count (a non-negative integer)", tokens[2]);
       element.count = static_cast<long long>(count);
       elements.push_back(std::move(element));

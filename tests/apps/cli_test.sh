@@ -75,6 +75,12 @@ if [ -f "$bcn" ]; then
   check "bcn landmarks" [ "$(json_value "$tmp/bcn.json" "['landmarks']")" = 21 ]
   "$bin" pose --character="$bcn" --motion="$bcn" --frames=0,50 --landmarks_out="$tmp/bl.json" > /dev/null
   check "bcn pose" [ "$(json_value "$tmp/bl.json" "['50'].__len__()")" = 21 ]
+  if [ -f "$models/BVH/Boxing_Toes.bvh" ]; then
+    "$bin" pose --character="$bcn" --motion="$models/BVH/Boxing_Toes.bvh" --frames=0:30:10 \
+      --landmarks_out="$tmp/box.json" > /dev/null 2> "$tmp/box.err"
+    check "pose retargets a BVH" [ "$(json_value "$tmp/box.json" ".keys().__len__()")" = 3 ]
+    check "pose names the map" grep -q "vicon_to_bcn_epileptic" "$tmp/box.err"
+  fi
 fi
 bvh=$models/BVH/01_01.bvh
 if [ -f "$bvh" ]; then

@@ -86,17 +86,23 @@ TEST(FuzzSeeds, EverySeedIsAcceptedByItsReader) {
   EXPECT_GE(seeds, 17);
 }
 
-// Inputs the fuzzers found (tests/fuzz/regressions/<target>/): each is now a one-line Error.
+// Inputs the fuzzers found (tests/fuzz/regressions/<target>/): each is now a one-line Error
+// (under the fuzz build's sanitizers, without a report).
 TEST(FuzzSeeds, FindingsAreErrors) {
-  const fs::path regressions = testing::SourcePath("tests/fuzz/regressions/opencv_cameras");
+  const fs::path regressions = testing::SourcePath("tests/fuzz/regressions");
   int findings = 0;
-  for (const fs::directory_entry& input : fs::directory_iterator(regressions)) {
+  for (const fs::directory_entry& input : fs::directory_iterator(regressions / "opencv_cameras")) {
     SCOPED_TRACE(input.path().string());
     const auto [intri, extri] = CameraFilesOf(input.path().string());
     EXPECT_THROW(ReadOpenCvCameras(intri, extri), Error);
     ++findings;
   }
-  EXPECT_GE(findings, 3);
+  for (const fs::directory_entry& input : fs::directory_iterator(regressions / "ply")) {
+    SCOPED_TRACE(input.path().string());
+    EXPECT_THROW(ReadPly(input.path().string()), Error);
+    ++findings;
+  }
+  EXPECT_GE(findings, 5);
 }
 
 }  // namespace
