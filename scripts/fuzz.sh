@@ -37,6 +37,7 @@ extra_seeds() {
     skeletool_motion) echo "$shared/ddc.motion" ;;
     bvh) echo "$models/BVH/Boxing_Toes.bvh" ;;
     obj) echo "$shared/ddc_graph.obj" ;;
+    retarget_map) ls datasets/retarget/*.json ;;
   esac
 }
 
