@@ -49,6 +49,19 @@ if(DEEPCAP_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Sanitized builds of the test suite (scripts/test.sh --sanitize=address,undefined | thread):
+# every project file instrumented; the Debian libraries are not, which ASan and UBSan accept.
+# TSan sees only the races in our code (OpenMP inside SuiteSparse and OpenBLAS is not
+# instrumented, so the suite runs those single-threaded; see scripts/test.sh).
+set(DEEPCAP_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+if(DEEPCAP_SANITIZE)
+  add_compile_options(-fsanitize=${DEEPCAP_SANITIZE} -fno-omit-frame-pointer -g)
+  if(DEEPCAP_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  add_link_options(-fsanitize=${DEEPCAP_SANITIZE})
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(apps)
 

@@ -1,7 +1,8 @@
 // deepcap check-labels --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,...] --out=REPORT.json
 // Sanity checks of a sequence's training labels (lib/solve/label_check.h) from an MVBL pose fit:
 // outlier detections, left/right swaps, missing persons, disagreeing masks, miscalibrated
-// cameras. Prints a table per camera and writes the flags per camera and frame.
+// cameras. Prints a table per camera and writes the flags per camera and frame. --frames selects
+// by frame number.
 #include <cstdio>
 
 #include "apps/commands.h"
@@ -28,11 +29,10 @@ int RunCheckLabels() {
   CharacterOptions character_options;
   character_options.landmarks_path = sequence.LandmarksPath();
   const Character character = LoadCharacter(sequence.CharacterPath(), character_options);
-  const std::vector<int>& all = sequence.info().frames;
   std::vector<LabelCheckFrame> frames;
-  for (int index : ParseFrameSelection(FLAGS_frames, static_cast<int>(all.size()))) {
+  for (int number : SelectFrameNumbers(FLAGS_frames, sequence.info().frames)) {
     LabelCheckFrame frame;
-    frame.frame = all[index];
+    frame.frame = number;
     frame.keypoints =
         ReadFrameObservations(sequence, frame.frame, character.landmarks, {}, &frame.masks)
             .keypoints;

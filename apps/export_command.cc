@@ -14,6 +14,7 @@
 #include <filesystem>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/frame_selection.h"
 #include "io/bvh_writer.h"
 #include "io/export_skeleton.h"
@@ -103,6 +104,11 @@ int RunExport() {
     throw Error("--gltf_morphs: expected residual or none, found '" + FLAGS_gltf_morphs + "'");
   if (FLAGS_frame_rate < 0 || !std::isfinite(FLAGS_frame_rate))
     throw Error("--frame_rate: expected frames per second > 0 (or 0: the sequence's)");
+  // The folder that will hold the output: the file's, or the one for a mesh per frame.
+  const std::filesystem::path out_folder = format == "bvh" || format == "gltf"
+                                               ? std::filesystem::path(FLAGS_out).parent_path()
+                                               : std::filesystem::path(FLAGS_out);
+  CheckOutputFolder(out_folder.empty() ? "." : out_folder.string());
 
   const Character character = LoadCharacterFromFlags();
   const PredictionMotion prediction =
@@ -110,7 +116,8 @@ int RunExport() {
   const Motion& motion = prediction.motion;
   if (motion.NumFrames() == 0)
     throw Error(FLAGS_prediction + "/motion.motion: expected at least one frame");
-  const std::vector<int> selected = ParseFrameSelection(FLAGS_frames, motion.NumFrames());
+  // Positions in the motion of the frames selected by number.
+  const std::vector<int> selected = SelectFramePositions(FLAGS_frames, motion.frame_ids);
   // Meshes: needed by the surface formats; when present they also check the world placement.
   const bool need_meshes =
       format == "obj" || format == "ply" || (format == "gltf" && FLAGS_gltf_morphs == "residual");

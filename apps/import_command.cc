@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/string_list.h"
 #include "io/easymocap_folder.h"
 #include "io/sequence_import.h"
@@ -53,6 +54,7 @@ int RunImport() {
   options.cameras = SplitList(FLAGS_cameras);
   options.copy_images = FLAGS_copy_images;
   options.out = FLAGS_out;
+  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
   const SequenceImportReport report = ImportSequence(options, &std::cerr);
   for (const std::string& dropped : report.dropped_cameras)
     std::cerr << "import: dropped camera " << dropped << "\n";
@@ -87,6 +89,7 @@ int RunToEasyMocap() {
   EasyMocapFolderOptions options;
   options.masks = FLAGS_masks_out;
   options.copy_images = FLAGS_copy_images;
+  CheckOutputFolder(FLAGS_out);
   WriteEasyMocapFolder(sequence, FLAGS_out, options);
   std::printf("to-easymocap: %d cameras, %zu frames written to %s\n", sequence.NumCameras(),
               sequence.info().frames.size(), FLAGS_out.c_str());

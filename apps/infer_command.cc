@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/string_list.h"
 #include "learn/posenet_inference.h"
 
@@ -65,6 +66,7 @@ int RunInfer() {
       FLAGS_smooth % 2 == 0)
     throw Error("--smooth: expected an odd number of frames, found " +
                 std::to_string(FLAGS_smooth));
+  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
   InferPoseNet(options, std::cerr);
   std::printf("infer: prediction in %s\n", options.out.c_str());
   return 0;

@@ -155,6 +155,8 @@ int RunKey() {
   const std::vector<int> frames = SelectFrameNumbers(FLAGS_frames, sequence.info().frames);
   const bool to_sequence = FLAGS_out.empty();
   const std::string out_dir = to_sequence ? FLAGS_dataset + "/masks" : FLAGS_out;
+  CheckOutputFolder(out_dir);  // before minutes of work, not at the first mask
+  if (!FLAGS_despill_out.empty()) CheckOutputFolder(FLAGS_despill_out);
 
   // The work: every selected (camera, frame) whose mask is not there yet.
   struct Item {

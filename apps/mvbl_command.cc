@@ -1,8 +1,10 @@
 // deepcap mvbl --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,NAME,...] [--graph=GRAPH]
 //              [--stages=pose,deform] [--shard=i/n] [--pose_iterations=N]
 //              [--deformation_iterations=N] [--refine_iterations=N] --out=OUT
-// Multi-view baseline over a sequence (lib/solve/mvbl.h). Writes OUT/motion.motion,
-// OUT/deformation.json, OUT/meshes.meshes, OUT/landmarks3d.json and OUT/report.json.
+// Multi-view baseline over a sequence (lib/solve/mvbl.h); --frames selects by frame number (as
+// sequence.json and the file names number them: 800:810 on a sequence of frames 800..999). Writes
+// OUT/motion.motion, OUT/deformation.json, OUT/meshes.meshes, OUT/landmarks3d.json and
+// OUT/report.json.
 // --shard=i/n fits the i-th (0-based) of n contiguous chunks of the selected frames, so a
 // cluster array job can split a sequence; `deepcap merge --inputs=OUT0,OUT1,... --out=OUT` joins
 // the shards' outputs.
@@ -10,6 +12,7 @@
 #include <iostream>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/frame_selection.h"
 #include "core/string_list.h"
 #include "io/graph_io.h"
@@ -56,6 +59,7 @@ int RunMvbl() {
   UseOneOpenMpThreadUnlessSet();
   if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
   if (FLAGS_out.empty()) throw Error("--out: expected an output folder");
+  CheckOutputFolder(FLAGS_out);  // before minutes of work, not at the first write
   const Sequence sequence = Sequence::Open(FLAGS_dataset, SplitList(FLAGS_cameras));
   CharacterOptions character_options;
   character_options.landmarks_path = sequence.LandmarksPath();
@@ -92,11 +96,8 @@ int RunMvbl() {
 
   MvblSequenceRun run;
   run.out = FLAGS_out;
-  // Frames: the selection over the sequence's frames, then this shard's chunk.
-  const std::vector<int>& all = sequence.info().frames;
-  std::vector<int> frames;
-  for (int index : ParseFrameSelection(FLAGS_frames, static_cast<int>(all.size())))
-    frames.push_back(all[index]);
+  // Frames: the selection by frame number among the sequence's frames, then this shard's chunk.
+  const std::vector<int> frames = SelectFrameNumbers(FLAGS_frames, sequence.info().frames);
   MvblRequest& request = run.request;
   request.frames = ShardFrames(frames, ParseShard(FLAGS_shard));
   request.dataset = FLAGS_dataset;

@@ -29,7 +29,11 @@
 DEFINE_string(motion, "",
               "motion: a Skeletool .motion, a .bvh, or the character's own assimp file");
 DEFINE_string(frames, "",
-              "frames to pose by index: empty (all), 0,10,20 or a:b[:step] (b exclusive)");
+              "frames: empty (all), 800,810 or a:b[:step] (b exclusive). On a sequence or a "
+              "prediction (mvbl, train, infer, adapt, check-labels, key, import, render, export) "
+              "by frame number, as sequence.json and the file names number them (an unknown "
+              "number is an error listing the valid ones); on a motion (pose, synth) by motion "
+              "index, which becomes the frame number");
 DEFINE_string(joints_out, "", "write joint positions (JSON)");
 DEFINE_string(markers_out, "", "write marker positions (JSON)");
 DEFINE_string(landmarks_out, "", "write landmark positions (JSON)");

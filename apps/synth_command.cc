@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/text_file.h"
 #include "synth/synthesizer.h"
 
@@ -46,6 +47,7 @@ int RunSynth() {
   options.seed = FLAGS_seed;
   options.out = FLAGS_out;
   options.threads = FLAGS_threads;
+  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
   const SynthStats stats = deepcap::RunSynth(options, &std::cerr);
   nlohmann::json report;
   report["out"] = options.out;

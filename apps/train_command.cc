@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/string_list.h"
 #include "learn/defnet_training.h"
 #include "learn/posenet_training.h"
@@ -106,6 +107,7 @@ int RunTrainDefNet() {
   options.device = FLAGS_device;
   options.stop_after = FLAGS_stop_after;
   if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
+  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
   if (!TrainDefNet(options, std::cerr)) {
     std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);
     return 0;
@@ -146,6 +148,7 @@ int RunTrain() {
   options.init = FLAGS_init;
   options.mean_pose_frames = FLAGS_mean_pose_frames;
   if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
+  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
   if (!TrainPoseNet(options, std::cerr)) {
     std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);
     return 0;

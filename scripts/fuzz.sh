@@ -4,27 +4,14 @@
 # when present, the shared DDC files and assimp-testmodels' BVH files (copied into the working
 # corpus, never into the project). Prints executions, coverage and findings per target; fails on
 # any crash, leak, sanitizer report or input slower than 1 s. Findings: build-fuzz/findings/.
-# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (after scripts/setup.sh; installs clang-14 and
-# libfuzzer-14-dev). FUZZ_SEED=N makes runs repeatable (default 0: random); FUZZ_SKIP="a b"
-# leaves targets out.
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (installs clang-14 and libfuzzer-14-dev).
+# FUZZ_SEED=N makes runs repeatable (default 0: random); FUZZ_SKIP="a b" leaves targets out;
+# FUZZ_RUNS=N stops each target after N executions instead (SECONDS is then the time cap).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
-packages=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
-# The project's own packages come from scripts/setup.sh (CI has run it before).
-cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DDEEPCAP_FUZZ=ON > build-fuzz.log 2>&1 || { tail -20 build-fuzz.log; exit 1; }
+scripts/setup.sh --sanitized  # clang-14, libFuzzer; configures build-fuzz/
 cmake --build build-fuzz --target fuzzers -j"$(nproc)" >> build-fuzz.log 2>&1 ||
   { tail -30 build-fuzz.log; exit 1; }
 
@@ -59,7 +46,7 @@ for t in "${targets[@]}"; do
   log=build-fuzz/findings/$t.log
   set +e
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "build-fuzz/bin/${t}_fuzzer" "$corpus" -max_total_time="$seconds" -timeout=1 \
+    "build-fuzz/bin/${t}_fuzzer" "$corpus" -max_total_time="$seconds" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} -timeout=1 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -seed="${FUZZ_SEED:-0}" \
     -artifact_prefix="build-fuzz/findings/${t}-" > "$log" 2>&1
   rc=$?

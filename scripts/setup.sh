@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian package deepcap needs (idempotent) and builds Release into build/.
-# Usage: scripts/setup.sh   (as root, or with sudo available)
+# Usage: scripts/setup.sh [--packages | --sanitized]   (as root, or with sudo available)
+#   --packages   the packages only, no build
+#   --sanitized  also clang-14 and libFuzzer, and configures build-fuzz/ (clang, ASan, UBSan and
+#                libFuzzer's coverage instrumentation) without building: the fuzzers
+#                (scripts/fuzz.sh) and the sanitized test suite (scripts/test.sh --sanitize) share it
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,6 +14,7 @@ packages=(
   libgflags-dev libgoogle-glog-dev libtorch-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libopenblas0-openmp assimp-testmodels python3 mate-backgrounds
 )
+[ "${1:-}" = --sanitized ] && packages+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -21,6 +26,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+[ "${1:-}" = --packages ] && exit 0
+if [ "${1:-}" = --sanitized ]; then
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DDEEPCAP_FUZZ=ON > build-fuzz.log 2>&1 || { tail -20 build-fuzz.log; exit 1; }
+  exit 0
 fi
 
 jobs=$(nproc)

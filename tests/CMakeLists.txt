@@ -34,3 +34,16 @@ add_subdirectory(benchmarks)
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:deepcap>
          ${DEEPCAP_SHARED_DIR} ${DEEPCAP_ASSIMP_MODELS})
 set_tests_properties(cli PROPERTIES LABELS apps)
+# Issue 15: synth, mvbl and train killed at seeded random points resume to the same bytes; output
+# folders that cannot be written and full disks are clear errors that leave no corrupt output.
+add_test(NAME kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/kill_resume_test.sh
+         $<TARGET_FILE:deepcap> ${DEEPCAP_SHARED_DIR} ${DEEPCAP_ASSIMP_MODELS})
+set_tests_properties(kill_resume PROPERTIES LABELS apps TIMEOUT 600)
+add_test(NAME write_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/write_errors_test.sh
+         $<TARGET_FILE:deepcap> ${DEEPCAP_SHARED_DIR} ${DEEPCAP_ASSIMP_MODELS})
+set_tests_properties(write_errors PROPERTIES LABELS apps)
+
+# Issue 15: mutated inputs of every reader (scripts/mutation_check.py --quick).
+add_test(NAME mutation_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/mutation_check_test.sh
+         $<TARGET_FILE:deepcap> ${DEEPCAP_SHARED_DIR})
+set_tests_properties(mutation_check PROPERTIES LABELS apps TIMEOUT 600)

@@ -57,6 +57,15 @@ std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<i
   return selected;
 }
 
+std::vector<int> SelectFramePositions(const std::string& spec, const std::vector<int>& available,
+                                      const std::string& flag) {
+  std::vector<int> positions;
+  for (int n : SelectFrameNumbers(spec, available, flag))
+    positions.push_back(
+        static_cast<int>(std::find(available.begin(), available.end(), n) - available.begin()));
+  return positions;
+}
+
 std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames) {
   std::vector<int> frames;
   if (spec.empty()) {

@@ -19,6 +19,10 @@ std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames);
 // frames") when nothing is selected or a listed number is missing.
 std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<int>& available,
                                     const std::string& flag = "--frames");
+// The same selection as positions in `available` (for files that list frames in order, such as
+// a prediction's meshes.meshes): SelectFramePositions("801:803", {800, 801, 802}) is {1, 2}.
+std::vector<int> SelectFramePositions(const std::string& spec, const std::vector<int>& available,
+                                      const std::string& flag = "--frames");
 
 // A cluster array job's share of a frame list: the index-th (0-based) of count contiguous chunks.
 struct Shard {

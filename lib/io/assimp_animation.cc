@@ -15,7 +15,9 @@
 namespace deepcap {
 namespace {
 
-constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
+// Validation first: assimp's later steps assert (abort) on indices past the vertex arrays.
+constexpr unsigned kImportFlags =
+    aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
 
 // One skeleton node of the character: its joint chain N_rz, N_ry, N and DOFs.
 struct ChainBone {
@@ -199,6 +201,11 @@ Motion ReadAssimpAnimation(const std::string& path, const Character& character, 
     if (std::abs(fps - std::round(fps)) < 1e-6 * fps) fps = std::round(fps);
   }
   const double duration_s = std::max(0.0, animation->mDuration) / ticks_per_second;
+  // A day at the frame rate is far beyond any clip; more is a corrupt duration (and an int
+  // overflow below).
+  if (!(duration_s * fps <= 86400.0 * 1000.0))
+    throw Error(path + ": expected an animation duration of at most a day of frames, found " +
+                std::to_string(animation->mDuration) + " ticks");
   const int num_frames = static_cast<int>(std::floor(duration_s * fps + 1e-6)) + 1;
 
   AssimpAnimationReport local_report;
@@ -254,6 +261,12 @@ Motion ReadAssimpAnimation(const std::string& path, const Character& character, 
       dofs[bone.dof_rz] = euler[2];
       dofs[bone.dof_ry] = euler[1];
       dofs[bone.dof_rx] = euler[0];
+    }
+    // A nan or huge key (or node transform) ends here as a non-finite or absurd DOF.
+    for (int d = 0; d < dofs.size(); ++d) {
+      if (!(std::abs(dofs[d]) <= 1e6))
+        throw Error(path + ": expected finite animation keys, found DOF '" + skeleton.dofs[d].name +
+                    "' = " + std::to_string(dofs[d]) + " at frame " + std::to_string(frame));
     }
     motion.frame_ids.push_back(frame);
     motion.frames.push_back(dofs);

@@ -11,11 +11,25 @@
 
 #include "core/error.h"
 #include "io/assimp_scene.h"
+#include "io/mesh_io.h"
 
 namespace deepcap {
 namespace {
 
-constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
+// Validation first: assimp's later steps assert (abort) on indices past the vertex arrays.
+constexpr unsigned kImportFlags =
+    aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices;
+
+// Refuses a non-finite or absurd position (kMaxMeshCoordinate, file units) of vertex `v` of
+// part `m`: skinning would carry a nan into every posed mesh.
+void CheckPosition(const std::string& path, const char* what, unsigned m, unsigned v,
+                   const Eigen::Vector3d& p) {
+  // allFinite first: Eigen's maxCoeff may skip a nan.
+  if (p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxMeshCoordinate) return;
+  throw Error(path + ": expected " + what + " finite and within +-1e7, found mesh " +
+              std::to_string(m) + " vertex " + std::to_string(v) + " at (" + std::to_string(p.x()) +
+              ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")");
+}
 
 struct SkeletonNode {
   const aiNode* node;
@@ -238,6 +252,12 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
           throw Error(path + ": bone '" + nodes[n].name + "' weights vertex " +
                       std::to_string(weight.mVertexId) + " of " +
                       std::to_string(part->mNumVertices));
+        // A weight outside [0, 1] (a little slack for rounding) is a misread list, e.g. a
+        // SkinWeights count one short shifts indices into the weights.
+        if (!(weight.mWeight >= 0.0f && weight.mWeight <= 1.001f))
+          throw Error(path + ": expected bone '" + nodes[n].name + "' weights in [0, 1], found " +
+                      std::to_string(weight.mWeight) + " for vertex " +
+                      std::to_string(weight.mVertexId));
         if (weight.mWeight > 0)
           influences[weight.mVertexId].push_back({static_cast<int>(b), weight.mWeight});
       }
@@ -256,6 +276,7 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
     for (unsigned v = 0; v < part->mNumVertices; ++v) {
       const Eigen::Vector4d bind(part->mVertices[v].x, part->mVertices[v].y, part->mVertices[v].z,
                                  1.0);
+      CheckPosition(path, "vertex positions", m, v, bind.head<3>());
       std::vector<std::pair<int, double>> skin;
       Eigen::Vector4d rest = Eigen::Vector4d::Zero();
       double total = 0.0;
@@ -285,6 +306,8 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
         rest = world_from_part * bind;
         skin = {{bone_for_node(fallback_node), 1.0}};
       }
+      // The bind and node matrices may still send a sane vertex out of range.
+      CheckPosition(path, "rest-pose vertex positions", m, v, rest.head<3>());
       raw_positions.push_back(rest.head<3>());
       raw_influences.push_back(std::move(skin));
       if (any_texcoords) {
@@ -298,6 +321,12 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
       if (face.mNumIndices != 3) continue;
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= part->mNumVertices)
+          throw Error(path + ": expected face indices below " + std::to_string(part->mNumVertices) +
+                      " in mesh " + std::to_string(m) + ", found " +
+                      std::to_string(face.mIndices[k]));
+      }
       raw_faces.emplace_back(base + face.mIndices[0], base + face.mIndices[1],
                              base + face.mIndices[2]);
     }
@@ -312,6 +341,9 @@ Character ReadAssimpCharacter(const std::string& path, const AssimpCharacterOpti
       options.mm_per_unit > 0 ? options.mm_per_unit : GuessMmPerUnit(local_report.height_in_units);
   local_report.mm_per_unit = mm;
   for (Eigen::Vector3d& p : raw_positions) p *= mm;
+  Mesh scaled;
+  scaled.vertices = raw_positions;
+  CheckMeshCoordinates(path + " (in mm)", scaled);
 
   // Skeleton.
   Character character;

@@ -1,5 +1,8 @@
 #include "io/assimp_scene.h"
 
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/LogStream.hpp>
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -8,18 +11,64 @@
 #include "core/error.h"
 
 namespace deepcap {
+namespace {
+
+// Keeps the first message assimp logs as an error. Importers such as OFF log an error and go on
+// (an out-of-range face index becomes the last vertex, a bad corner count drops the face), so a
+// corrupt file would otherwise load as a different mesh.
+class FirstError : public Assimp::LogStream {
+ public:
+  void write(const char* message) override {
+    if (first.empty()) first = message;
+  }
+  std::string first;
+};
+
+// Installs FirstError on assimp's (process-wide) logger for one import.
+class ScopedErrorLog {
+ public:
+  ScopedErrorLog() {
+    had_logger_ = !Assimp::DefaultLogger::isNullLogger();
+    if (!had_logger_) Assimp::DefaultLogger::create(nullptr, Assimp::Logger::NORMAL, 0);
+    Assimp::DefaultLogger::get()->attachStream(&stream_, Assimp::Logger::Err);
+  }
+  ~ScopedErrorLog() {
+    Assimp::DefaultLogger::get()->detachStream(&stream_, Assimp::Logger::Err);
+    if (!had_logger_) Assimp::DefaultLogger::kill();
+  }
+  std::string First() const {
+    std::string message = stream_.first;
+    while (!message.empty() && (message.back() == '\n' || message.back() == '\r'))
+      message.pop_back();
+    return message;
+  }
+
+ private:
+  FirstError stream_;
+  bool had_logger_ = false;  // someone else's logger: left in place
+};
+
+}  // namespace
 
 const aiScene* ImportScene(Assimp::Importer* importer, const std::string& path, unsigned flags,
                            bool require_meshes) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error))
     throw Error(path + ": cannot open file for reading");
+  ScopedErrorLog log;
   const aiScene* scene = importer->ReadFile(path, flags);
   if (scene == nullptr || scene->mRootNode == nullptr)
-    throw Error(
-        path + ": expected a scene assimp can read, found an error: " + importer->GetErrorString());
+    throw Error(path + ": expected a scene assimp can read, found an error: " +
+                PrintableExcerpt(importer->GetErrorString(), 200));  // assimp quotes whole lines
+  if (!log.First().empty())
+    throw Error(path + ": expected a scene assimp reads without errors, found: " +
+                PrintableExcerpt(log.First(), 200));
   if (require_meshes && scene->mNumMeshes == 0)
     throw Error(path + ": expected a mesh, found a scene without meshes");
+  // An importer marks a scene it could only read in part (animation-only files are incomplete
+  // by design, hence only where meshes are required).
+  if (require_meshes && (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
+    throw Error(path + ": expected a complete scene, found one assimp read only in part");
   return scene;
 }
 

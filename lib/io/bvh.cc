@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/text_file.h"
+#include "io/skeletool_motion.h"  // kMaxMotionDofValue
 
 namespace deepcap {
 namespace {
@@ -266,8 +267,14 @@ Bvh ReadBvh(const std::string& path, const BvhOptions& options) {
                 std::to_string(tokens.size()) + " values");
     }
     Eigen::VectorXd dofs = Eigen::VectorXd::Zero(skeleton.NumDofs());
-    for (size_t c = 0; c < num_channels; ++c)
+    for (size_t c = 0; c < num_channels; ++c) {
       dofs[channel_dof[c]] = file.ParseDouble(tokens[c], "a channel value") * channel_factor[c];
+      // As in Skeletool motions: a finite 1e308 still poses every mesh as nan.
+      if (!(std::abs(dofs[channel_dof[c]]) <= kMaxMotionDofValue))
+        file.Fail(
+            "channel values within +-1e6 (DOFs in m or radians) in frame " + std::to_string(f),
+            tokens[c]);
+    }
     bvh.motion.frames.push_back(std::move(dofs));
     bvh.motion.frame_ids.push_back(f);
   }

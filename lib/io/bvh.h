@@ -36,7 +36,8 @@ struct Bvh {
 };
 
 // Reads a BVH file; throws Error "FILE:LINE: expected ..." on malformed input (non-finite
-// numbers included).
+// numbers included, and channel values whose DOF exceeds kMaxMotionDofValue, see
+// skeletool_motion.h).
 Bvh ReadBvh(const std::string& path, const BvhOptions& options = {});
 
 // The unit (mm per BVH unit) that makes a rest skeleton whose bounding box is

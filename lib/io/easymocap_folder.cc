@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text_file.h"
 #include "io/opencv_cameras.h"
 
 namespace deepcap {
@@ -12,13 +13,15 @@ namespace {
 
 void Place(const std::string& source, const std::string& target, bool copy) {
   if (!fs::exists(source)) throw Error(source + ": expected the sequence's file, file not found");
+  if (copy) {
+    // Read and written by our writer, not fs::copy_file: its sendfile reports a full disk as
+    // "Input/output error" and leaves the part it copied.
+    WriteStringAtomically(target, ReadFileToString(source));
+    return;
+  }
   const std::string temporary = TemporaryPathFor(target);
   std::error_code error;
-  if (copy) {
-    fs::copy_file(source, temporary, fs::copy_options::overwrite_existing, error);
-  } else {
-    fs::create_symlink(fs::absolute(source).lexically_normal(), temporary, error);
-  }
+  fs::create_symlink(fs::absolute(source).lexically_normal(), temporary, error);
   if (error) throw Error(target + ": cannot write (" + error.message() + ")");
   RenameFile(temporary, target);
 }

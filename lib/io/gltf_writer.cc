@@ -276,13 +276,14 @@ GltfWriteReport WriteGlb(const std::string& path, const Mesh& mesh, const Skin& 
   if (!mesh.texture_path.empty() && !uvs.empty() &&
       ReadTexture(mesh.texture_path, &image_bytes, &mime)) {
     const int view = glb.AddView(image_bytes.data(), image_bytes.size());
-    json["images"] = {{{"bufferView", view}, {"mimeType", mime}}};
-    json["samplers"] = {{{"magFilter", 9729}, {"minFilter", 9987}}};
-    json["textures"] = {{{"source", 0}, {"sampler", 0}}};
+    json["images"] = nlohmann::json::array({{{"bufferView", view}, {"mimeType", mime}}});
+    json["samplers"] = nlohmann::json::array({{{"magFilter", 9729}, {"minFilter", 9987}}});
+    json["textures"] = nlohmann::json::array({{{"source", 0}, {"sampler", 0}}});
     material["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
     report.texture = true;
   }
-  json["materials"] = {material};
+  // json::array: a one-element brace list is a copy, not an array, with clang.
+  json["materials"] = nlohmann::json::array({material});
 
   // Morph targets: per frame, the bind-space residual d with skin(v + d) = surface.
   nlohmann::json target_names = nlohmann::json::array();
@@ -329,7 +330,7 @@ GltfWriteReport WriteGlb(const std::string& path, const Mesh& mesh, const Skin& 
     gltf_mesh["weights"] = std::vector<double>(num_frames, 0.0);
     gltf_mesh["extras"] = {{"targetNames", target_names}};
   }
-  json["meshes"] = {gltf_mesh};
+  json["meshes"] = nlohmann::json::array({gltf_mesh});
 
   // Nodes: 0 is the skinned mesh, 1 + j export joint j at its rest offset.
   nlohmann::json nodes = nlohmann::json::array();

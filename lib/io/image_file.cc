@@ -1,6 +1,6 @@
 #include "io/image_file.h"
 
-#include <cstdio>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/atomic_file.h"
@@ -10,18 +10,17 @@ namespace deepcap {
 
 void WriteImageAtomically(const std::string& path, const cv::Mat& image,
                           const std::vector<int>& params) {
-  const std::string temporary = TemporaryPathFor(path);
-  bool written = false;
+  // Encoded in memory, then written by WriteStringAtomically: cv::imwrite leaves a failing
+  // fclose (a full disk) unreported, our writer checks the stream after the flush and the close.
+  std::vector<uchar> encoded;
+  bool ok = false;
   try {
-    written = cv::imwrite(temporary, image, params);
+    ok = cv::imencode(std::filesystem::path(path).extension().string(), image, encoded, params);
   } catch (const cv::Exception&) {
-    written = false;
+    ok = false;
   }
-  if (!written) {
-    std::remove(temporary.c_str());
-    throw Error(path + ": cannot write the image");
-  }
-  RenameFile(temporary, path);
+  if (!ok) throw Error(path + ": cannot write the image (cannot encode it)");
+  WriteStringAtomically(path, std::string(encoded.begin(), encoded.end()));
 }
 
 }  // namespace deepcap

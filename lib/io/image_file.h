@@ -8,8 +8,9 @@
 
 namespace deepcap {
 
-// cv::imwrite to a temporary name next to `path` (keeping its extension, which picks the
-// format), then a rename. Throws Error "PATH: cannot write the image" and leaves nothing behind.
+// Encodes `image` in the format its extension names, writes it to a temporary name next to
+// `path` and renames it. Throws Error "PATH: cannot write the image ..." or "PATH: cannot write
+// the file (REASON)" (a full disk) and leaves nothing behind.
 void WriteImageAtomically(const std::string& path, const cv::Mat& image,
                           const std::vector<int>& params = {});
 

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "core/error.h"
 #include "io/assimp_scene.h"
@@ -27,10 +29,13 @@ void ScaleVertices(double scale, Mesh* mesh) {
   for (Eigen::Vector3d& v : mesh->vertices) v *= scale;
 }
 
-void AppendNodeMeshes(const aiScene* scene, const aiNode* node,
+void AppendNodeMeshes(const std::string& path, const aiScene* scene, const aiNode* node,
                       const Eigen::Matrix4d& world_from_parent, bool with_texcoords, Mesh* mesh) {
   const Eigen::Matrix4d world_from_node = world_from_parent * ToEigen(node->mTransformation);
   for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+    if (node->mMeshes[i] >= scene->mNumMeshes)
+      throw Error(path + ": expected node meshes below " + std::to_string(scene->mNumMeshes) +
+                  ", found " + std::to_string(node->mMeshes[i]));
     const aiMesh* part = scene->mMeshes[node->mMeshes[i]];
     const int base = mesh->NumVertices();
     for (unsigned v = 0; v < part->mNumVertices; ++v) {
@@ -48,6 +53,12 @@ void AppendNodeMeshes(const aiScene* scene, const aiNode* node,
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines
+      // Checked per part: an index past this part would land silently in the next one.
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= part->mNumVertices)
+          throw Error(path + ": expected face indices below " + std::to_string(part->mNumVertices) +
+                      ", found " + std::to_string(face.mIndices[k]));
+      }
       const Eigen::Vector3i tri(base + face.mIndices[0], base + face.mIndices[1],
                                 base + face.mIndices[2]);
       mesh->faces.push_back(tri);
@@ -55,21 +66,38 @@ void AppendNodeMeshes(const aiScene* scene, const aiNode* node,
     }
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c)
-    AppendNodeMeshes(scene, node->mChildren[c], world_from_node, with_texcoords, mesh);
+    AppendNodeMeshes(path, scene, node->mChildren[c], world_from_node, with_texcoords, mesh);
 }
 
 }  // namespace
 
+void CheckMeshCoordinates(const std::string& source, const Mesh& mesh) {
+  for (int i = 0; i < mesh.NumVertices(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    // allFinite first: Eigen's maxCoeff may skip a nan.
+    if (v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxMeshCoordinate) continue;
+    std::ostringstream found;
+    found << "vertex " << i << " at (" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+    throw Error(source + ": expected vertex coordinates finite and within +-1e7, found " +
+                found.str());
+  }
+}
+
 Mesh ReadMeshWithAssimp(const std::string& path, const MeshReadOptions& options) {
   Assimp::Importer importer;
-  const aiScene* scene =
-      ImportScene(&importer, path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  // Validation runs before the other steps: a truncated OFF or one with a raised face count
+  // otherwise reaches TriangulateProcess, whose ai_assert aborts the process.
+  const aiScene* scene = ImportScene(
+      &importer, path,
+      aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   bool with_texcoords = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m)
     with_texcoords |= scene->mMeshes[m]->HasTextureCoords(0);
   Mesh mesh;
-  AppendNodeMeshes(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), with_texcoords, &mesh);
+  AppendNodeMeshes(path, scene, scene->mRootNode, Eigen::Matrix4d::Identity(), with_texcoords,
+                   &mesh);
   if (mesh.faces.empty()) throw Error(path + ": expected a triangle mesh, found no triangles");
+  CheckMeshCoordinates(path, mesh);  // after the node transforms, in file units
   if (with_texcoords) mesh.texture_path = FindDiffuseTexture(scene, path);
   ScaleVertices(options.scale, &mesh);
   mesh.Validate(path);

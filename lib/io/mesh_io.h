@@ -13,6 +13,15 @@ struct MeshReadOptions {
   double scale = 1.0;  // multiply positions (e.g. 1000 for files in metres)
 };
 
+// Vertex coordinates beyond this (in file units: 10 km for the usual millimetres) are no part of
+// a capture, only of a corrupt file; the mesh readers refuse them like non-finite ones (the same
+// bound as kMaxPointMillimetres), so later stages never square 1e308 into inf.
+constexpr double kMaxMeshCoordinate = 1e7;
+
+// Throws Error "<source>: expected vertex coordinates finite and within +-1e7, found vertex N at
+// (x, y, z)" for the first vertex that is not.
+void CheckMeshCoordinates(const std::string& source, const Mesh& mesh);
+
 // By extension, case-insensitive: .obj and .ply natively, anything else through assimp.
 Mesh ReadMesh(const std::string& path, const MeshReadOptions& options = {});
 

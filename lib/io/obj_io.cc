@@ -108,6 +108,9 @@ Mesh ReadObj(const std::string& path) {
       mesh.vertices.emplace_back(file.ParseDouble(tokens[1], "vertex x"),
                                  file.ParseDouble(tokens[2], "vertex y"),
                                  file.ParseDouble(tokens[3], "vertex z"));
+      // 1e308 is finite but squares to inf in every distance computed later.
+      if (!(mesh.vertices.back().cwiseAbs().maxCoeff() <= kMaxMeshCoordinate))
+        file.Fail("vertex coordinates within +-1e7", line);
     } else if (key == "vt") {
       if (tokens.size() < 3) file.Fail("'vt u v'", line);
       mesh.texcoords.emplace_back(file.ParseDouble(tokens[1], "texcoord u"),

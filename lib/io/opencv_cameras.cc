@@ -1,126 +1,85 @@
 #include "io/opencv_cameras.h"
 
-#include <algorithm>
+#include <Eigen/LU>  // determinant
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <opencv2/core.hpp>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/rotation.h"
-#include "core/text_file.h"
+#include "io/opencv_yaml.h"
+#include "io/skeletool_text.h"  // FormatDouble
 
 namespace deepcap {
 namespace {
 
-cv::FileStorage OpenForReading(const std::string& path) {
-  // Camera files are ASCII text. Other bytes are refused before OpenCV 4.6's YAML parser sees
-  // them: fuzzing found 200-byte inputs with control and high bytes on which it never returns.
-  const std::string text = ReadFileToString(path);
-  int line = 1;
-  for (const char c : text) {
-    const unsigned char byte = static_cast<unsigned char>(c);
-    if (byte == '\n') ++line;
-    if ((byte < 0x20 && byte != '\n' && byte != '\r' && byte != '\t') || byte >= 0x7f) {
-      char found[16];
-      std::snprintf(found, sizeof(found), "byte 0x%02X", byte);
-      ThrowFileError(path, line, "an ASCII text file (OpenCV FileStorage YAML)", found);
-    }
-  }
-  cv::FileStorage fs;
-  try {
-    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  } catch (const cv::Exception& e) {
-    ThrowFileError(path, 0, "an OpenCV FileStorage YAML file", e.err);
-  } catch (const std::exception& e) {
-    // OpenCV 4.6's parser lets std::length_error out of some malformed files (found by fuzzing).
-    ThrowFileError(path, 0, "an OpenCV FileStorage YAML file", e.what());
-  }
-  if (!fs.isOpened()) throw Error(path + ": cannot open file for reading");
-  return fs;
-}
+// Distortion coefficients beyond this magnitude are no lens (as io/skeletool_calibration.cc).
+constexpr double kMaxDistortion = 1e6;
 
-std::vector<std::string> ReadNames(const cv::FileStorage& fs) {
+std::vector<std::string> ReadNames(const OpenCvYamlFile& file) {
   std::vector<std::string> names;
-  const cv::FileNode node = fs["names"];
-  if (!node.isSeq()) return names;
-  for (const cv::FileNode& item : node) {
-    // EasyMocap writes names as strings; numbers ("1") are accepted too.
-    if (item.isString()) {
-      names.push_back(static_cast<std::string>(item));
-    } else if (item.isInt()) {
-      names.push_back(std::to_string(static_cast<int>(item)));
-    } else {
-      names.push_back("");
-    }
+  const OpenCvYamlValue* value = file.Find("names");
+  if (value == nullptr) return names;
+  if (value->kind != OpenCvYamlValue::Kind::kList) {
+    file.Fail(value->line, "'names' as a list of camera names", DescribeKind(value->kind));
+  }
+  for (const OpenCvYamlScalar& item : value->list) {
+    // EasyMocap writes names as strings ("01" quoted); unquoted words and numbers are names too.
+    if (item.text.empty()) file.Fail(item.line, "camera names (non-empty strings) under 'names'");
+    names.push_back(item.text);
   }
   return names;
 }
 
-// A matrix under `key` with `count` elements (any shape), as doubles.
-cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std::string& key,
-                   int min_count, int max_count) {
-  const cv::FileNode node = fs[key];
-  if (node.empty()) ThrowFileError(path, 0, "key '" + key + "'");
-  // Checked before OpenCV reads it: its reader allocates rows x cols as written (fuzzing found a
-  // 48 GB allocation from a 30-byte header).
-  if (!node.isMap()) {
-    ThrowFileError(path, 0, "key '" + key + "' as an opencv-matrix (rows, cols, dt, data)");
+// The opencv-matrix under `key` with `min_count` to `max_count` values (any shape); its values
+// are finite (the YAML reader refuses others).
+const OpenCvYamlMatrix& ReadMatrix(const OpenCvYamlFile& file, const std::string& key,
+                                   int min_count, int max_count) {
+  const OpenCvYamlValue* value = file.Find(key);
+  if (value == nullptr) ThrowFileError(file.name, 0, "key '" + key + "'");
+  if (value->kind != OpenCvYamlValue::Kind::kMatrix) {
+    file.Fail(value->line, "key '" + key + "' as an opencv-matrix (rows, cols, dt, data)",
+              DescribeKind(value->kind));
   }
-  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
-  const auto small_int = [&](const cv::FileNode& n) {
-    return n.isInt() && static_cast<int>(n) >= 1 && static_cast<int>(n) <= max_count;
-  };
-  if (!small_int(rows) || !small_int(cols) || !data.isSeq() ||
-      static_cast<int>(rows) * static_cast<int>(cols) != static_cast<int>(data.size())) {
-    ThrowFileError(path, 0,
-                   "key '" + key +
-                       "' as an opencv-matrix (rows, cols, dt, data of rows x cols "
-                       "values, at most " +
-                       std::to_string(max_count) + ")");
-  }
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    ThrowFileError(path, 0, "key '" + key + "' as an opencv-matrix", e.what());
-  }
-  const int count = static_cast<int>(m.total()) * m.channels();
-  if (m.empty() || count < min_count || count > max_count) {
-    ThrowFileError(path, 0,
+  const int count = static_cast<int>(value->matrix.data.size());
+  if (count < min_count || count > max_count) {
+    ThrowFileError(file.name, 0,
                    "key '" + key + "' with " + std::to_string(min_count) +
                        (max_count > min_count ? " to " + std::to_string(max_count) : "") +
                        " values",
                    std::to_string(count) + " values");
   }
-  cv::Mat d;
-  m.reshape(1, 1).convertTo(d, CV_64F);
-  return d;  // one row
+  return value->matrix;
+}
+
+// H_<cam> / W_<cam>: a non-negative integer (some writers print "1080.0"); absent: 0 (unknown).
+int ReadImageSize(const OpenCvYamlFile& file, const std::string& key, const char* what) {
+  const OpenCvYamlValue* value = file.Find(key);
+  if (value == nullptr) return 0;
+  const std::string expected =
+      "'" + key + "' as the image " + what + " in pixels (a non-negative integer)";
+  if (value->kind != OpenCvYamlValue::Kind::kScalar) {
+    file.Fail(value->line, expected, DescribeKind(value->kind));
+  }
+  const double size = file.Number(value->scalar, expected);
+  if (size < 0 || size > 1e9 || std::floor(size) != size) {
+    file.Fail(value->line, expected, value->scalar.text);
+  }
+  return static_cast<int>(size);
 }
 
 void WriteMatrix(cv::FileStorage& fs, const std::string& key, const cv::Mat& m) { fs << key << m; }
-
-Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, double mm_per_unit);
 
 }  // namespace
 
 Rig ReadOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                       double mm_per_unit) {
-  // OpenCV's FileNode asserts by throwing cv::Exception (a key looked up in a list, a wrong node
-  // type); any that the checks below do not anticipate still becomes a one-line Error.
-  try {
-    return ReadCameras(intri_path, extri_path, mm_per_unit);
-  } catch (const cv::Exception& e) {
-    ThrowFileError(intri_path + " or " + extri_path, 0, "OpenCV FileStorage camera files", e.err);
-  }
-}
-
-namespace {
-
-Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, double mm_per_unit) {
-  cv::FileStorage intri = OpenForReading(intri_path);
-  cv::FileStorage extri = OpenForReading(extri_path);
+  // Read with our own YAML-subset reader, not cv::FileStorage: OpenCV 4.6's parser hangs and
+  // over-allocates on some malformed inputs (fuzzing).
+  const OpenCvYamlFile intri = ReadOpenCvYaml(intri_path);
+  const OpenCvYamlFile extri = ReadOpenCvYaml(extri_path);
   const std::vector<std::string> intri_names = ReadNames(intri);
   const std::vector<std::string> extri_names = ReadNames(extri);
   if (intri_names.empty() && extri_names.empty()) {
@@ -133,10 +92,11 @@ Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, do
   std::string dropped;
   const std::vector<std::string>& primary = intri_names.empty() ? extri_names : intri_names;
   const std::vector<std::string>& other = intri_names.empty() ? intri_names : extri_names;
-  const std::string* names_file = intri_names.empty() ? &extri_path : &intri_path;
+  // Sets, not searches of the lists: a file may name many cameras (fuzzing).
+  const std::set<std::string> primary_set(primary.begin(), primary.end());
+  const std::set<std::string> other_set(other.begin(), other.end());
   for (const std::string& name : primary) {
-    if (name.empty()) ThrowFileError(*names_file, 0, "camera names (strings) under 'names'");
-    if (other.empty() || std::find(other.begin(), other.end(), name) != other.end()) {
+    if (other.empty() || other_set.count(name) != 0) {
       names.push_back(name);
     } else {
       dropped += (dropped.empty() ? "" : " ") + name;
@@ -149,8 +109,7 @@ Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, do
   }
   std::string unmatched;  // in the other file only
   for (const std::string& name : other) {
-    if (std::find(primary.begin(), primary.end(), name) == primary.end())
-      unmatched += (unmatched.empty() ? "" : " ") + name;
+    if (primary_set.count(name) == 0) unmatched += (unmatched.empty() ? "" : " ") + name;
   }
   if (!unmatched.empty()) {
     std::cerr << extri_path << ": warning: dropping cameras without intrinsics in " << intri_path
@@ -161,27 +120,34 @@ Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, do
   }
   Rig rig;
   for (const std::string& name : names) {
-    if (name.empty()) ThrowFileError(*names_file, 0, "camera names (strings) under 'names'");
     Camera camera;
     camera.name = name;
-    const cv::Mat k = ReadMatrix(intri, intri_path, "K_" + name, 9, 9);
-    Eigen::Matrix3d k_eigen;
-    for (int i = 0; i < 9; ++i) k_eigen(i / 3, i % 3) = k.at<double>(i);
+    const OpenCvYamlMatrix& k = ReadMatrix(intri, "K_" + name, 9, 9);
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> k_eigen(k.data.data());
+    // Camera::SetK keeps fx, skew, cx, fy, cy: any other shape would be misread.
+    if (k_eigen.row(2) != Eigen::RowVector3d(0, 0, 1) || k_eigen(1, 0) != 0) {
+      intri.Fail(k.data_line, "'K_" + name + "' of the form [fx s cx, 0 fy cy, 0 0 1]");
+    }
+    if (!(k_eigen(0, 0) > 0 && k_eigen(1, 1) > 0)) {
+      intri.Fail(k.data_line, "positive focal lengths fx, fy (pixels) in 'K_" + name + "'",
+                 "fx " + FormatDouble(k_eigen(0, 0)) + ", fy " + FormatDouble(k_eigen(1, 1)));
+    }
     camera.SetK(k_eigen);
     // dist = k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4 [tx ty]]]], OpenCV's order. The thin-prism
     // and tilt terms are outside the camera model: refused when non-zero.
-    if (!intri["dist_" + name].empty()) {
-      const cv::Mat dist = ReadMatrix(intri, intri_path, "dist_" + name, 4, 14);
-      const int count = dist.cols;
+    if (intri.Find("dist_" + name) != nullptr) {
+      const OpenCvYamlMatrix& dist = ReadMatrix(intri, "dist_" + name, 4, 14);
+      const int count = static_cast<int>(dist.data.size());
       if (count != 4 && count != 5 && count != 8 && count != 12 && count != 14) {
-        ThrowFileError(intri_path, 0, "'dist_" + name + "' with 4, 5, 8, 12 or 14 values",
-                       std::to_string(count) + " values");
+        intri.Fail(dist.data_line, "'dist_" + name + "' with 4, 5, 8, 12 or 14 values",
+                   std::to_string(count) + " values");
       }
       std::vector<double> c(8, 0.0);
-      for (int i = 0; i < dist.cols; ++i) {
-        const double v = dist.at<double>(i);
-        if (!std::isfinite(v)) {
-          ThrowFileError(intri_path, 0, "finite distortion coefficients in 'dist_" + name + "'");
+      for (int i = 0; i < count; ++i) {
+        const double v = dist.data[i];
+        // As the Skeletool reader: larger coefficients are no lens and overflow the projection.
+        if (!(std::abs(v) <= kMaxDistortion)) {
+          intri.Fail(dist.data_line, "'dist_" + name + "' within +-1e6", FormatDouble(v));
         }
         if (i < 8) {
           c[i] = v;
@@ -192,44 +158,53 @@ Rig ReadCameras(const std::string& intri_path, const std::string& extri_path, do
       }
       camera.SetDistortionCoefficients(c);
     }
-    const cv::FileNode h = intri["H_" + name], w = intri["W_" + name];
-    if (h.isInt() || h.isReal()) camera.height = static_cast<int>(static_cast<double>(h));
-    if (w.isInt() || w.isReal()) camera.width = static_cast<int>(static_cast<double>(w));
+    camera.height = ReadImageSize(intri, "H_" + name, "height");
+    camera.width = ReadImageSize(intri, "W_" + name, "width");
 
     Eigen::Matrix3d rotation;
-    if (!extri["Rot_" + name].empty()) {
-      const cv::Mat r = ReadMatrix(extri, extri_path, "Rot_" + name, 9, 9);
-      for (int i = 0; i < 9; ++i) rotation(i / 3, i % 3) = r.at<double>(i);
+    if (extri.Find("Rot_" + name) != nullptr) {
+      const OpenCvYamlMatrix& r = ReadMatrix(extri, "Rot_" + name, 9, 9);
+      for (int i = 0; i < 9; ++i) rotation(i / 3, i % 3) = r.data[i];
+      // Files print 16 digits or fewer (hand-made ones): orthonormal to a loose tolerance.
+      if (!((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() < 1e-4 &&
+            rotation.determinant() > 0)) {
+        extri.Fail(r.data_line, "'Rot_" + name + "' a rotation (orthonormal, determinant +1)");
+      }
     } else {
-      if (extri["R_" + name].empty())
+      if (extri.Find("R_" + name) == nullptr)
         ThrowFileError(extri_path, 0, "key 'R_" + name + "' or 'Rot_" + name + "'");
       // Rodrigues vector = axis-angle (same convention as cv::Rodrigues).
-      const cv::Mat rvec = ReadMatrix(extri, extri_path, "R_" + name, 3, 3);
-      rotation = AxisAngleToRotationMatrix<double>(
-          Eigen::Vector3d(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2)));
+      const OpenCvYamlMatrix& r = ReadMatrix(extri, "R_" + name, 3, 3);
+      const Eigen::Vector3d rvec(r.data[0], r.data[1], r.data[2]);
+      // Its length overflows beyond 1e154 and the rotation would be NaN.
+      if (!std::isfinite(rvec.norm())) {
+        extri.Fail(r.data_line, "'R_" + name + "' a Rodrigues vector of finite length (radians)");
+      }
+      rotation = AxisAngleToRotationMatrix<double>(rvec);
     }
-    const cv::Mat t = ReadMatrix(extri, extri_path, "T_" + name, 3, 3);
+    const OpenCvYamlMatrix& t = ReadMatrix(extri, "T_" + name, 3, 3);
     camera.cam_from_world.rotation = rotation;
     camera.cam_from_world.translation =
-        Eigen::Vector3d(t.at<double>(0), t.at<double>(1), t.at<double>(2)) * mm_per_unit;
+        Eigen::Vector3d(t.data[0], t.data[1], t.data[2]) * mm_per_unit;
+    if (!camera.cam_from_world.translation.allFinite()) {
+      extri.Fail(t.data_line,
+                 "'T_" + name + "' finite in millimetres (x " + FormatDouble(mm_per_unit) + ")");
+    }
     rig.cameras.push_back(camera);
   }
   return rig;
 }
 
-}  // namespace
-
 void WriteOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                         const Rig& rig, double mm_per_unit) {
-  // TemporaryPathFor keeps the .yml extension, which FileStorage uses to pick YAML.
-  const std::string intri_tmp = TemporaryPathFor(intri_path);
-  const std::string extri_tmp = TemporaryPathFor(extri_path);
+  // Written to memory (".yml" picks YAML), then by WriteStringAtomically: FileStorage does not
+  // report failing writes, so a full disk would leave a cut file behind.
   std::vector<std::string> names;
   for (const Camera& camera : rig.cameras) names.push_back(camera.name);
   const std::string* current = &intri_path;
+  std::string intri_text, extri_text;
   try {
-    cv::FileStorage intri(intri_tmp, cv::FileStorage::WRITE);
-    if (!intri.isOpened()) throw Error(intri_path + ": cannot open file for writing");
+    cv::FileStorage intri(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
     intri << "names" << names;
     for (const Camera& camera : rig.cameras) {
       cv::Mat k(3, 3, CV_64F);
@@ -247,11 +222,10 @@ void WriteOpenCvCameras(const std::string& intri_path, const std::string& extri_
         intri << "W_" + camera.name << camera.width;
       }
     }
-    intri.release();
+    intri_text = intri.releaseAndGetString();
 
     current = &extri_path;
-    cv::FileStorage extri(extri_tmp, cv::FileStorage::WRITE);
-    if (!extri.isOpened()) throw Error(extri_path + ": cannot open file for writing");
+    cv::FileStorage extri(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
     extri << "names" << names;
     for (const Camera& camera : rig.cameras) {
       cv::Mat rot(3, 3, CV_64F);
@@ -264,23 +238,12 @@ void WriteOpenCvCameras(const std::string& intri_path, const std::string& extri_
       WriteMatrix(extri, "Rot_" + camera.name, rot);
       WriteMatrix(extri, "T_" + camera.name, tvec);
     }
-    extri.release();
+    extri_text = extri.releaseAndGetString();
   } catch (const cv::Exception& e) {
-    std::remove(intri_tmp.c_str());
-    std::remove(extri_tmp.c_str());
     throw Error(*current + ": cannot write camera file: " + e.what());
-  } catch (...) {
-    std::remove(intri_tmp.c_str());
-    std::remove(extri_tmp.c_str());
-    throw;
   }
-  try {
-    RenameFile(intri_tmp, intri_path);
-  } catch (...) {
-    std::remove(extri_tmp.c_str());
-    throw;
-  }
-  RenameFile(extri_tmp, extri_path);
+  WriteStringAtomically(intri_path, intri_text);
+  WriteStringAtomically(extri_path, extri_text);
 }
 
 }  // namespace deepcap

@@ -10,10 +10,14 @@
 namespace deepcap {
 
 // Reads the cameras that both files list under "names" (one file without "names" lists all), in
-// intri.yml's order; the others are named in a warning on stderr. dist_<cam> is OpenCV's
-// k1 k2 p1 p2 [k3 [k4 k5 k6 [s1..s4 [tx ty]]]]; non-zero thin-prism or tilt terms are an Error.
-// H_<cam>/W_<cam> (optional) give the image size. Rot_<cam> is used when present, else the
-// Rodrigues vector R_<cam>. A missing key throws Error "FILE: expected key 'K_<cam>'".
+// intri.yml's order; the others are named in a warning on stderr. K_<cam> is [fx s cx, 0 fy cy,
+// 0 0 1] in pixels with fx, fy > 0; dist_<cam> OpenCV's k1 k2 p1 p2 [k3 [k4 k5 k6 [s1..s4
+// [tx ty]]]], each within +-1e6; non-zero thin-prism or tilt terms are an Error. H_<cam>/W_<cam>
+// (optional, non-negative integers) give the image size in pixels. Rot_<cam> (3x3, a rotation to
+// 1e-4) is used when present, else the Rodrigues vector R_<cam> (radians); T_<cam> is in file
+// units. The files are read by ReadOpenCvYaml (io/opencv_yaml.h, the subset
+// cv::FileStorage writes), not by OpenCV. A missing key throws Error "FILE: expected key
+// 'K_<cam>'"; syntax errors and values of the wrong kind name the line.
 Rig ReadOpenCvCameras(const std::string& intri_path, const std::string& extri_path,
                       double mm_per_unit = 1000.0);
 // Writes both files (names, K, dist = k1 k2 p1 p2 k3 [k4 k5 k6], H/W when known; R Rodrigues, Rot,

@@ -1,5 +1,6 @@
 #include "io/openpose.h"
 
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -24,11 +25,50 @@ int ParsePersonId(const std::string& name, const json& value, const std::string&
   return id->get<int>();
 }
 
+// The text with the bare words that writers emit for non-finite numbers (NaN, Infinity, nan,
+// inf, with a sign) replaced by null, which JSON can parse; strings and line breaks are kept, so
+// error positions stay right. A word outside strings is a run of letters, digits and + - . ( ).
+std::string NonFiniteWordsAsNull(const std::string& contents) {
+  std::string out;
+  out.reserve(contents.size());
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < contents.size();) {
+    const char ch = contents[i];
+    if (in_string) {
+      in_string = escaped || ch != '"';
+      escaped = !escaped && ch == '\\';
+      out += ch;
+      ++i;
+      continue;
+    }
+    if (ch == '"') in_string = true;
+    const auto in_word = [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' ||
+             c == '(' || c == ')';
+    };
+    if (!in_word(ch)) {
+      out += ch;
+      ++i;
+      continue;
+    }
+    size_t end = i;
+    while (end < contents.size() && in_word(contents[end])) ++end;
+    std::string word = contents.substr(i, end - i);
+    std::string bare = word[0] == '-' || word[0] == '+' ? word.substr(1) : word;
+    for (char& c : bare) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool non_finite = bare == "nan" || bare == "inf" || bare == "infinity" ||
+                            bare.rfind("nan(", 0) == 0;  // MSVC's -nan(ind)
+    out += non_finite ? std::string("null") : word;
+    i = end;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
                                                const std::string& contents) try {
-  const json root = ParseJson(name, contents);
+  const json root = ParseJson(name, NonFiniteWordsAsNull(contents));
   if (!root.is_object() || !root.contains("people") || !root["people"].is_array())
     ThrowFileError(name, 0, "an object with a \"people\" array");
   std::vector<PersonKeypoints> people;
@@ -50,18 +90,25 @@ std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
     }
     person.keypoints.resize(kBody25Count);
     for (int k = 0; k < 3 * kBody25Count; ++k) {
+      if (flat[k].is_null()) {  // a non-finite value (NonFiniteWordsAsNull)
+        person.keypoints[k / 3][k % 3] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
       if (!flat[k].is_number())
         ThrowFileError(name, 0, key + "[" + std::to_string(k) + "] as a number",
                        DescribeJson(flat[k]));
       person.keypoints[k / 3][k % 3] = flat[k].get<double>();
     }
-    for (Eigen::Vector3d& keypoint : person.keypoints) {
+    for (int k = 0; k < kBody25Count; ++k) {
       // Degenerate detector output counts as no detection (see the header), so fits go on.
+      Eigen::Vector3d& keypoint = person.keypoints[k];
       if (!(std::abs(keypoint[0]) <= kMaxKeypointPixels &&
             std::abs(keypoint[1]) <= kMaxKeypointPixels)) {
         keypoint = Eigen::Vector3d::Zero();
-      } else if (!(keypoint[2] >= 0)) {
+        person.degenerate.push_back(k);
+      } else if (!(keypoint[2] >= 0) || !std::isfinite(keypoint[2])) {
         keypoint[2] = 0;
+        person.degenerate.push_back(k);
       }
     }
     people.push_back(std::move(person));

@@ -12,6 +12,9 @@ constexpr int kBody25Count = 25;
 struct PersonKeypoints {
   int person_id = -1;                      // "person_id" when present (OpenPose writes [-1])
   std::vector<Eigen::Vector3d> keypoints;  // (x px, y px, confidence), kBody25Count entries
+  // BODY_25 indices of the keypoints read as missing because their values were degenerate (see
+  // ReadOpenPoseJson), in increasing order, so that fits can say what they did without.
+  std::vector<int> degenerate;
 };
 
 // Keypoints beyond this many pixels from the image origin are no detection.
@@ -20,8 +23,11 @@ constexpr double kMaxKeypointPixels = 1e7;
 // Throws Error naming the file and people[i] / key on a wrong length or a non-number, and the
 // file and line on invalid JSON (a number beyond the double range, 1e309, included). Degenerate
 // values that a detector can emit are read as missing detections, so that fits of degenerate
-// footage go on (the keypoint simply carries no weight): a keypoint with |x| or |y| >
-// kMaxKeypointPixels (e.g. -1e308) is read as (0, 0, 0), and a negative confidence as 0.
+// footage go on (the keypoint simply carries no weight; PersonKeypoints::degenerate lists it):
+// a keypoint with |x| or |y| > kMaxKeypointPixels (e.g. -1e308) or a non-finite coordinate is
+// read as (0, 0, 0), and a negative or non-finite confidence as 0. Non-finite values are the
+// bare words writers put where JSON has no number: NaN, Infinity, -Infinity (Python's json),
+// nan, -nan, inf, -inf (C's printf), and null (JavaScript's JSON.stringify).
 std::vector<PersonKeypoints> ReadOpenPoseJson(const std::string& path);
 std::vector<PersonKeypoints> ParseOpenPoseJson(const std::string& name,
                                                const std::string& contents);

@@ -334,6 +334,7 @@ Mesh ReadPly(const std::string& path) {
         const PlyProperty& property = element.properties[p];
         if (!property.is_list) {
           values[p] = body.Read(property.type);
+          if (!std::isfinite(values[p])) body.Fail(what + " (finite values)", "a non-finite value");
           continue;
         }
         const int n = body.ReadIndex(property.count_type, 1 << 20, "a list length");

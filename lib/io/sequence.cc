@@ -270,7 +270,9 @@ cv::Mat Sequence::ReadMask(int camera, int frame) const {
 std::vector<Eigen::Vector3d> Sequence::ReadLandmarkDetections(int camera, int frame,
                                                               const LandmarkSet& landmarks,
                                                               int person_id,
-                                                              MissingKeypoints missing) const {
+                                                              MissingKeypoints missing,
+                                                              std::vector<int>* degenerate) const {
+  if (degenerate) degenerate->clear();
   std::vector<Eigen::Vector3d> detections(landmarks.Size(), Eigen::Vector3d::Zero());
   const std::string path = KeypointsPath(camera, frame);
   if (!fs::exists(path)) {
@@ -281,9 +283,12 @@ std::vector<Eigen::Vector3d> Sequence::ReadLandmarkDetections(int camera, int fr
   const int person = SelectPerson(people, person_id);
   if (person < 0) return detections;
   const std::vector<Eigen::Vector3d>& keypoints = people[person].keypoints;
+  const std::vector<int>& bad = people[person].degenerate;
   for (int m = 0; m < landmarks.Size(); ++m) {
     const int index = landmarks.landmarks[m].openpose_index;
-    if (index >= 0 && index < static_cast<int>(keypoints.size())) detections[m] = keypoints[index];
+    if (index < 0 || index >= static_cast<int>(keypoints.size())) continue;
+    detections[m] = keypoints[index];
+    if (degenerate && std::binary_search(bad.begin(), bad.end(), index)) degenerate->push_back(m);
   }
   return detections;
 }

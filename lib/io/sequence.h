@@ -94,10 +94,13 @@ class Sequence {
   cv::Mat ReadMask(int camera, int frame) const;
   // Per landmark (x px, y px, confidence) from the BODY_25 keypoint of its openpose_index;
   // confidence 0 for landmarks without one and when no person is selected (SelectPerson with
-  // `person_id`). Confidences are as detected (thresholding is the losses' business).
+  // `person_id`). Confidences are as detected (thresholding is the losses' business). With
+  // `degenerate`, the landmarks (indices, increasing) whose keypoint was read as missing for its
+  // degenerate values (NaN, infinities, absurd coordinates, negative confidences; io/openpose.h).
   std::vector<Eigen::Vector3d> ReadLandmarkDetections(
       int camera, int frame, const LandmarkSet& landmarks, int person_id = -1,
-      MissingKeypoints missing = MissingKeypoints::kError) const;
+      MissingKeypoints missing = MissingKeypoints::kError,
+      std::vector<int>* degenerate = nullptr) const;
 
   // Whether the sequence has a gt/ folder (synthetic sequences). Each reader below throws an Error
   // naming its file when that file is absent.

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/frame_selection.h"
 #include "core/progress_meter.h"
+#include "core/text_file.h"
 #include "io/easymocap_annots.h"
 #include "io/image_file.h"
 #include "io/json_util.h"
@@ -69,7 +70,10 @@ void PlaceImage(const std::string& source, const std::string& target, bool copy)
   if (IsJpeg(source) && !copy) {
     fs::create_symlink(fs::absolute(source).lexically_normal(), temporary, error);
   } else if (IsJpeg(source)) {
-    fs::copy_file(source, temporary, fs::copy_options::overwrite_existing, error);
+    // Read and written by our writer, not fs::copy_file: its sendfile reports a full disk as
+    // "Input/output error" and leaves the part it copied.
+    WriteStringAtomically(target, ReadFileToString(source));
+    return;
   } else {
     const cv::Mat image = cv::imread(source, cv::IMREAD_COLOR);
     if (image.empty()) throw Error(source + ": expected an image OpenCV can read");

@@ -26,6 +26,7 @@ MeshSequence ParseMeshes(TextFile* file, int expected_vertices) {
                  std::to_string(numbers / 3) + " vertices");
     }
     sequence.frame_ids.push_back(ParseFrameIndex(*file, tokens[0]));
+    if (sequence.frame_ids.back() < 0) file->Fail("a frame index >= 0", tokens[0]);
     std::vector<Eigen::Vector3d> frame(num_vertices);
     for (int v = 0; v < num_vertices; ++v) {
       for (int c = 0; c < 3; ++c) {

@@ -1,5 +1,6 @@
 #include "io/skeletool_motion.h"
 
+#include <cmath>
 #include <unordered_set>
 
 #include "core/atomic_file.h"
@@ -31,7 +32,12 @@ Motion ParseMotion(TextFile* file, int expected_dofs) {
       file->Fail("a frame index not used by an earlier line", tokens[0]);
     motion.frame_ids.push_back(frame_id);
     Eigen::VectorXd frame(num_dofs);
-    for (int d = 0; d < num_dofs; ++d) frame[d] = file->ParseDouble(tokens[d + 1], "DOF value");
+    for (int d = 0; d < num_dofs; ++d) {
+      frame[d] = file->ParseDouble(tokens[d + 1], "DOF value");
+      if (!(std::abs(frame[d]) <= kMaxMotionDofValue))
+        file->Fail("DOF value " + std::to_string(d) + " within +-1e6 (radians or mm)",
+                   tokens[d + 1]);
+    }
     motion.frames.push_back(std::move(frame));
   }
   return motion;

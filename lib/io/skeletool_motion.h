@@ -7,8 +7,13 @@
 
 namespace deepcap {
 
+// DOFs are radians or millimetres: no real pose has |value| near this (1 km, or 160000 turns),
+// while 1e308 poses every mesh and marker as nan. The reader refuses values beyond it.
+constexpr double kMaxMotionDofValue = 1e6;
+
 // `expected_dofs` < 0 takes the count from the first frame and requires it on every line. Frame
-// indices are distinct and >= 0, DOF values finite; anything else is an Error naming the line.
+// indices are distinct and >= 0, DOF values finite with |value| <= kMaxMotionDofValue; anything
+// else is an Error naming the line.
 Motion ReadSkeletoolMotion(const std::string& path, int expected_dofs = -1);
 Motion ParseSkeletoolMotion(const std::string& name, std::string contents, int expected_dofs = -1);
 

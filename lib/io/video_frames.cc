@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 VideoFramesResult ExtractVideoFrames(const std::string& video, const std::string& out_dir,
                                      int first_frame, std::ostream* progress) {
   if (!fs::is_regular_file(video)) throw Error(video + ": expected a video file, file not found");
-  cv::VideoCapture capture(video);
+  // FFmpeg only: CAP_ANY also probes cameras (gphoto2 over USB) for a file name, slowly, and
+  // leaks in doing so.
+  cv::VideoCapture capture(video, cv::CAP_FFMPEG);
   if (!capture.isOpened()) throw Error(video + ": expected a video OpenCV can decode");
   VideoFramesResult result;
   result.fps = capture.get(cv::CAP_PROP_FPS);

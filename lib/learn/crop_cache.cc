@@ -1,6 +1,8 @@
 #include "learn/crop_cache.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -78,7 +80,7 @@ CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frame
       crop.setTo(cv::Scalar::all(0));
     }
     out.write(reinterpret_cast<const char*>(crop.data), static_cast<std::streamsize>(bytes));
-    if (!out) throw Error(partial + ": cannot write the crop cache");
+    if (!out) throw Error(partial + ": cannot write the crop cache (" + std::strerror(errno) + ")");
     const size_t made = i + 1 - done;
     if (made % 200 == 0 || i + 1 == n) {
       out.flush();
@@ -87,7 +89,9 @@ CropCache BuildCropCache(const Sequence& sequence, const std::vector<int>& frame
                << static_cast<int>(elapsed / made * (n - i - 1)) << " s\n";
     }
   }
-  out.close();
+  out.close();  // what the last flush left, and a failing close (a full disk), are seen here
+  if (out.fail())
+    throw Error(partial + ": cannot write the crop cache (" + std::strerror(errno) + ")");
   RenameFile(partial, bin);
   return cache;
 }

@@ -238,12 +238,13 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   }
   const std::string log_path = options.out + "/log.csv";
   std::vector<std::string> log_rows = ReadLogRows(log_path, start);
+  // The log first (see PoseNet's training): a kill between the two loses no rows.
   auto save = [&](int iteration) {
-    SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
     WriteLogAndPlot(log_path,
                     "iteration,loss_total,silhouette,keypoint_graph,arap,lr,seconds,data_s,"
                     "network_s,bridge_s",
-                    log_rows, options.out + "/loss.png");
+                    log_rows, options.out + "/loss.png", /*timing_columns=*/4);
+    SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
   };
 
   net->train();

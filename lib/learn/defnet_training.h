@@ -26,7 +26,7 @@ struct DefNetTrainingOptions {
   std::string dataset;  // a sequence folder with masks
   std::string out;      // RUN_D
   std::string cameras;  // training cameras, comma-separated; empty: all
-  std::string frames;   // a selection over the sequence's frames; empty: all
+  std::string frames;   // a selection by frame number (SelectFrameNumbers); empty: all
   // An embedded graph file (deepcap build-graph); empty: graph_nodes nodes from the template.
   std::string graph;
   int graph_nodes = 500;

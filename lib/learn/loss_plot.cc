@@ -59,9 +59,10 @@ void WriteLossPlot(const std::string& log_csv, const std::string& png) {
                 cv::LINE_AA);
   }
   cv::rectangle(image, {margin, margin}, {width - margin, height - margin}, {128, 128, 128});
-  const std::string temporary = TemporaryPathFor(png) + ".png";
-  if (!cv::imwrite(temporary, image)) throw Error(png + ": cannot write");
-  RenameFile(temporary, png);
+  // Encoded as PNG whatever the name's extension (a caller may pick any name).
+  std::vector<uchar> encoded;
+  if (!cv::imencode(".png", image, encoded)) throw Error(png + ": cannot encode the plot");
+  WriteStringAtomically(png, std::string(encoded.begin(), encoded.end()));
 }
 
 }  // namespace deepcap

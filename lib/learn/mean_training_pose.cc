@@ -25,7 +25,8 @@ Eigen::VectorXd MeanTrainingPose(const Character& character, const Rig& rig,
     const size_t index = static_cast<size_t>(i) * frames.size() / count;
     try {
       MvblFrameResult result = solver.SolveFrame(frames[index], fitted ? &previous : nullptr);
-      if (!result.dofs.allFinite()) continue;
+      // A frame MVBL could not fit (no detection, ...) only holds its start: not a pose seen.
+      if (result.status != kMvblFitted || !result.dofs.allFinite()) continue;
       sum += result.dofs;
       previous = std::move(result);
       ++fitted;

@@ -23,7 +23,7 @@ struct PoseNetAdaptationOptions {
   std::string run;           // RUN_P: the trained PoseNet
   std::string dataset;       // the test footage (a sequence)
   std::string input_camera;  // its one camera; empty: the first
-  std::string frames;        // a selection over the sequence's frames; empty: all
+  std::string frames;        // a selection by frame number (SelectFrameNumbers); empty: all
   std::string out;           // RUN_A
   std::string defnet;        // RUN_D to adapt too (into RUN_A/defnet); empty: PoseNet alone
   int iterations = 400;

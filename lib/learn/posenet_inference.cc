@@ -26,6 +26,18 @@
 #include "losses/observations.h"
 
 namespace deepcap {
+namespace {
+
+bool IsFinite(const MonocularPose& pose) {
+  bool finite = pose.dofs.allFinite() && pose.translation.allFinite();
+  for (const std::vector<Eigen::Vector3d>* points :
+       {&pose.landmarks_in_world, &pose.vertices_in_world})
+    for (const Eigen::Vector3d& p : *points) finite &= p.allFinite();
+  return finite;
+}
+
+}  // namespace
+
 void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress) {
   if (options.run.empty() || options.dataset.empty() || options.out.empty())
     throw Error("infer: expected --run, --dataset and --out");
@@ -64,39 +76,108 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
   const Camera& cam = sequence.rig().cameras[camera];
   const RigidTransformd world_from_model = ModelFrameOfCamera(cam);
 
-  std::vector<int> frames;
-  const std::vector<int>& all = sequence.info().frames;
-  for (int i : ParseFrameSelection(options.frames, static_cast<int>(all.size())))
-    frames.push_back(all[i]);
+  const std::vector<int> frames = SelectFrameNumbers(options.frames, sequence.info().frames);
+  // Per frame, the prediction from its own crop, when there is one.
+  struct FramePrediction {
+    bool predicted = false;
+    MonocularPose pose;
+    NodeDeformation deformation;
+    nlohmann::json report = nlohmann::json::object();
+  };
+  std::vector<FramePrediction> predictions(frames.size());
+  int first_predicted = -1;
+  std::vector<int> degenerate;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const int frame = frames[f];
+    FramePrediction& prediction = predictions[f];
+    MonocularPose& pose = prediction.pose;
+    std::vector<std::string> warnings;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Eigen::Vector3d> detections = sequence.ReadLandmarkDetections(
+        camera, frame, character.landmarks, -1, MissingKeypoints::kNoDetection, &degenerate);
+    for (int m : degenerate)
+      warnings.push_back("invalid_keypoint:" + cam.name + "/landmark " + std::to_string(m));
+    const bool masked =
+        options.use_masks && std::filesystem::exists(sequence.MaskPath(camera, frame));
+    const cv::Mat image = sequence.ReadImage(camera, frame);
+    cv::Mat mask = masked ? sequence.ReadMask(camera, frame) : cv::Mat();
+    if (masked && cv::countNonZero(mask) == 0) {
+      // The segmentation lost the person (or the person left the view): a mask would black out
+      // the whole crop, so the crop keeps its background.
+      warnings.push_back("empty_mask:" + cam.name);
+      mask = cv::Mat();
+    }
+    const double read_ms = MillisecondsSince(start);
+    int usable = 0;
+    for (const Eigen::Vector3d& d : detections)
+      usable += d.allFinite() && d[2] >= kMinKeypointConfidence;
+    // One ray leaves the depth to the alignment's regularisation: t is a guess along it.
+    if (usable == 1) warnings.push_back("one_detection:" + cam.name);
+    bool predicted = predictor.Predict(cam, image, mask, detections, &pose);
+    if (!predicted) warnings.push_back("no_detections");
+    if (predicted && !IsFinite(pose)) {
+      predicted = false;
+      warnings.push_back("non_finite_prediction");
+    }
+    if (predicted) {
+      // The one camera's alignment fits lines, not rays: a landmark can land behind the camera.
+      for (int m = 0; m < character.landmarks.Size(); ++m)
+        if (cam.Depth(pose.landmarks_in_world[m]) <= 0)
+          warnings.push_back("behind_camera:" + cam.name + "/landmark " + std::to_string(m));
+    }
+    double defnet_ms = 0;
+    if (predicted && defnet) {
+      std::vector<double> node_euler, node_translation;
+      defnet_ms = defnet->Deform(&pose, &node_euler, &node_translation);
+      NodeDeformation& d = prediction.deformation;
+      d.euler = Eigen::Map<const Eigen::VectorXd>(node_euler.data(), node_euler.size());
+      d.translation =
+          Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
+      if (!IsFinite(pose) || !d.euler.allFinite() || !d.translation.allFinite()) {
+        predicted = false;
+        warnings.push_back("non_finite_deformation");
+      }
+    }
+    pose.crop.release();  // only DefNet reads it
+    nlohmann::json& report = prediction.report;
+    report["read_ms"] = read_ms;
+    if (predicted) {
+      prediction.predicted = true;
+      if (first_predicted < 0) first_predicted = static_cast<int>(f);
+      report["status"] = "predicted";
+      report["crop_ms"] = pose.crop_ms;
+      report["network_ms"] = pose.network_ms;
+      report["alignment_skinning_ms"] = pose.alignment_skinning_ms;
+      if (defnet) report["defnet_ms"] = defnet_ms;
+    }
+    report["warnings"] = warnings;
+    if ((f + 1) % 20 == 0 || f + 1 == frames.size())
+      progress << "infer: " << f + 1 << "/" << frames.size() << " frames\n";
+  }
+  if (first_predicted < 0)
+    throw Error("infer: no frame of " + options.dataset + " has a usable detection in camera " +
+                cam.name + " (" + std::to_string(frames.size()) + " frames read)");
+
+  // A frame without a prediction of its own holds the last one before it (before the first, the
+  // first): the outputs have every frame, finite, as eval's protocol needs; its report says so.
   FramePoints landmarks_out;
   MeshSequence meshes;
   Motion motion;
   motion.fps = sequence.info().fps;
   nlohmann::json per_frame = nlohmann::json::object(), skipped = nlohmann::json::array();
-  MonocularPose pose;
+  int source = first_predicted;
   for (size_t f = 0; f < frames.size(); ++f) {
     const int frame = frames[f];
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<Eigen::Vector3d> detections = sequence.ReadLandmarkDetections(
-        camera, frame, character.landmarks, -1, MissingKeypoints::kNoDetection);
-    const bool masked =
-        options.use_masks && std::filesystem::exists(sequence.MaskPath(camera, frame));
-    const cv::Mat image = sequence.ReadImage(camera, frame);
-    const cv::Mat mask = masked ? sequence.ReadMask(camera, frame) : cv::Mat();
-    const double read_ms = MillisecondsSince(start);
-    if (!predictor.Predict(cam, image, mask, detections, &pose)) {
+    if (predictions[f].predicted) source = static_cast<int>(f);
+    const FramePrediction& used = predictions[source];
+    const MonocularPose& pose = used.pose;
+    nlohmann::json report = predictions[f].report;
+    if (!predictions[f].predicted) {
+      report["status"] = "held";
+      report["held_from"] = frames[source];
       skipped.push_back(frame);
-      continue;
     }
-    double defnet_ms = 0;
-    if (defnet) {
-      std::vector<double> node_euler, node_translation;
-      defnet_ms = defnet->Deform(&pose, &node_euler, &node_translation);
-      NodeDeformation& d = deformation.frames[frame];
-      d.euler = Eigen::Map<const Eigen::VectorXd>(node_euler.data(), node_euler.size());
-      d.translation =
-          Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
-    }
+    if (defnet) deformation.frames[frame] = used.deformation;
     NamedPoints& named = landmarks_out[frame];
     for (int m = 0; m < character.landmarks.Size(); ++m)
       named.emplace_back(character.landmarks.landmarks[m].name, pose.landmarks_in_world[m]);
@@ -105,14 +186,8 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
     motion.frame_ids.push_back(frame);
     motion.frames.push_back(pose.dofs);
     const Eigen::Vector3d& t = pose.translation;
-    per_frame[std::to_string(frame)] = {{"read_ms", read_ms},
-                                        {"crop_ms", pose.crop_ms},
-                                        {"network_ms", pose.network_ms},
-                                        {"alignment_skinning_ms", pose.alignment_skinning_ms},
-                                        {"translation", {t.x(), t.y(), t.z()}}};
-    if (defnet) per_frame[std::to_string(frame)]["defnet_ms"] = defnet_ms;
-    if ((f + 1) % 20 == 0 || f + 1 == frames.size())
-      progress << "infer: " << f + 1 << "/" << frames.size() << " frames\n";
+    report["translation"] = {t.x(), t.y(), t.z()};
+    per_frame[std::to_string(frame)] = report;
   }
   nlohmann::json smoothing = nullptr;
   if (options.smooth) {

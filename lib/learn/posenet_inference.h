@@ -7,13 +7,22 @@
 //   motion.motion     the predicted DOFs; the root rotation is relative to the input camera
 //                     (world = W model + t with W = ModelFrameOfCamera; W and each frame's t
 //                     are in report.json)
-//   report.json       per frame: milliseconds for crop, network and alignment + skinning
+//   report.json       per frame: milliseconds for crop, network and alignment + skinning,
+//                     "status" and "warnings" (below)
 // With a DefNet run (options.defnet), DefNet regresses the graph's A, T from the same crop and
 // meshes.meshes holds the deformed template (Eq. 10); deformation.json (io/deformation_io.h)
 // holds A, T per frame and the report DefNet's milliseconds (network and deformation layer).
 // With smoothing on, landmarks3d.json and meshes.meshes are filtered over time
 // (layers/temporal_smoothing.h; recorded in report.json) and motion.motion stays per frame.
-// Frames without usable detections in the input camera are skipped and listed in the report.
+// Degenerate footage goes on, and every output is finite: each frame's "warnings" name what was
+// degenerate ("invalid_keypoint:<cam>/landmark <m>" for NaN, infinite or negative values in its
+// OpenPose file, "empty_mask:<cam>" (the crop then keeps its background),
+// "one_detection:<cam>" (the depth along its ray is unknown), "behind_camera:<cam>/landmark <m>"
+// (placed behind the camera by the alignment, as one detection can), "no_detections",
+// "non_finite_prediction", "non_finite_deformation"); a frame that could not be captured from its
+// own crop holds the prediction of the last frame before it that could (before the first such
+// frame, the first): "status" "held" with "held_from" (else "predicted"), and the report's
+// "skipped_frames" lists them. A selection where no frame can be captured is an Error.
 // This header keeps torch out of its includes.
 #pragma once
 
@@ -28,7 +37,7 @@ struct PoseNetInferenceOptions {
   std::string run;           // a `deepcap train --net=posenet` run folder
   std::string dataset;       // the sequence to capture
   std::string input_camera;  // its name; empty: the first camera
-  std::string frames;        // a selection over the sequence's frames; empty: all
+  std::string frames;        // a selection by frame number (SelectFrameNumbers); empty: all
   std::string out;           // PRED
   std::string defnet;        // a `deepcap train --net=defnet` run; empty: PoseNet alone
   int threads = 0;           // 0: all cores

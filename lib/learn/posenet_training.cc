@@ -159,10 +159,12 @@ bool TrainPoseNet(const PoseNetTrainingOptions& options, std::ostream& progress)
   }
   const std::string log_path = options.out + "/log.csv";
   std::vector<std::string> log_rows = ReadLogRows(log_path, start);
+  // The log first: a kill between the two leaves it ahead of the checkpoint, which ReadLogRows
+  // cuts back to; the other order lost the rows since the previous checkpoint.
   auto save = [&](int iteration) {
-    SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
     WriteLogAndPlot(log_path, "iteration,loss_total,keypoint,limit,lr,seconds", log_rows,
-                    options.out + "/loss.png");
+                    options.out + "/loss.png", /*timing_columns=*/1);
+    SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
   };
 
   net->train();

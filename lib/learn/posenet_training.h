@@ -28,7 +28,7 @@ struct PoseNetTrainingOptions {
   std::string dataset;  // a sequence folder (io/sequence.h)
   std::string out;      // the run folder
   std::string cameras;  // training cameras, comma-separated names; empty: all
-  std::string frames;   // a selection over the sequence's frames (a:b[:step]); empty: all
+  std::string frames;   // a selection by frame number (a:b[:step], SelectFrameNumbers); empty: all
   std::string backbone = "resnet18";
   int width = 64;  // the backbone's first channel count (64: the standard networks)
   int input = 128;

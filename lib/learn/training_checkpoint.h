@@ -1,7 +1,9 @@
 // What every training run (PoseNet, DefNet, their adaptations) keeps in its folder besides the
 // model: the checkpoint (model, optimiser, iteration and the sampler's random state, written
-// atomically) and the per-iteration log (log.csv with its loss curve loss.png), so a killed run
-// resumes exactly where its last checkpoint left it.
+// atomically) and the per-iteration log (log.csv with its loss curve loss.png, timing.csv), so a
+// killed run resumes exactly where its last checkpoint left it. The log is written before the
+// checkpoint: a kill between them leaves a log ahead of the checkpoint, which the resumed run
+// cuts back to the checkpoint's iteration (the other order would lose the rows in between).
 #pragma once
 
 #include <torch/nn/module.h>
@@ -30,7 +32,8 @@ int LoadRunWeights(const std::string& run_dir, const std::string& final_name,
 // Saves the final model atomically (CPU tensors).
 void SaveFinalModel(const std::string& path, const torch::nn::Module& model);
 
-// The rows of a run's log.csv (header left out), the first `keep` of them.
+// The rows of a run's log.csv (header left out), the first `keep` of them, each followed by its
+// timing columns from timing.csv beside it when that file has the row.
 std::vector<std::string> ReadLogRows(const std::string& log_csv, size_t keep);
 // Sets every parameter group's Adam learning rate.
 void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr);
@@ -38,8 +41,12 @@ void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr);
 // `progress`; returns how many there were.
 int ReportFailedSamples(const std::vector<std::string>& errors, int iteration,
                         std::ostream& progress);
-// Writes log.csv (the header, then the rows) and its loss curve into `png`, atomically.
+// Writes the per-iteration log, each file atomically: timing.csv beside `log_csv` (the
+// iteration and the last `timing_columns` columns of `header` and `rows`: wall-clock times,
+// different in every run), `log_csv` (the header and rows without them: what the run computes,
+// the same bytes whether or not it was killed and resumed), then its loss curve into `png`.
 void WriteLogAndPlot(const std::string& log_csv, const std::string& header,
-                     const std::vector<std::string>& rows, const std::string& png);
+                     const std::vector<std::string>& rows, const std::string& png,
+                     int timing_columns = 0);
 
 }  // namespace deepcap

@@ -29,11 +29,7 @@ Character LoadSequenceCharacter(const Sequence& sequence) {
 }
 
 std::vector<int> SelectSequenceFrames(const Sequence& sequence, const std::string& selection) {
-  std::vector<int> frames;
-  const std::vector<int>& all = sequence.info().frames;
-  for (int i : ParseFrameSelection(selection, static_cast<int>(all.size())))
-    frames.push_back(all[i]);
-  return frames;
+  return SelectFrameNumbers(selection, sequence.info().frames);
 }
 
 bool CheckRunRecord(const std::string& run_dir, const nlohmann::json& options) {

@@ -18,7 +18,9 @@ namespace deepcap {
 int StartTrainingThreads(int threads);
 // The sequence's character with its landmark file.
 Character LoadSequenceCharacter(const Sequence& sequence);
-// The sequence's frame numbers chosen by `selection` (a:b[:step] over its frames; empty: all).
+// The sequence's frame numbers chosen by `selection`, by number (core/frame_selection.h's
+// SelectFrameNumbers: "800:900:10" on frames 800..999; empty: all); Error listing the valid
+// numbers when it selects none or names a missing one.
 std::vector<int> SelectSequenceFrames(const Sequence& sequence, const std::string& selection);
 // Refuses a run folder whose run.json holds other options than `options` (Error naming it);
 // returns whether the run is fresh (no checkpoint.pt yet).

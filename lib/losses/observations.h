@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "core/rigid_transform.h"
@@ -31,6 +32,9 @@ struct FrameObservations {
   // Which frame and input camera these are, for error messages (-1: not known / none).
   int frame = -1;
   int input_camera = -1;
+  // What reading found degenerate in this frame, for reports (solve/frame_observations_io.h:
+  // "empty_mask:cam03", "invalid_keypoint:cam02/landmark 5"); the losses do not read it.
+  std::vector<std::string> warnings;
 };
 
 // world_from_model for a root rotation relative to `camera`: R_c^T followed by a half turn about

@@ -261,6 +261,19 @@ EmbeddedGraph BuildEmbeddedGraphFromGraphMesh(
     const std::vector<Eigen::Vector3d>& landmarks_at_rest) {
   CheckInputs(template_mesh, vertex_rigidity);
   graph_mesh.Validate("embedded graph mesh");
+  // Far beyond any capture volume (the readers' kMaxMeshCoordinate): such a vertex is corrupt
+  // input, and its squared distances overflow to inf, so no template vertex would be closest.
+  constexpr double kMaxGraphCoordinate = 1e7;
+  for (int k = 0; k < graph_mesh.NumVertices(); ++k) {
+    const Eigen::Vector3d& p = graph_mesh.vertices[k];
+    if (!p.allFinite() ||
+        !(p.cwiseAbs().maxCoeff() <= kMaxGraphCoordinate))  // maxCoeff may skip nan
+      throw Error(
+          "embedded graph mesh: expected vertex coordinates finite and within +-1e7 mm, "
+          "found vertex " +
+          std::to_string(k) + " at (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+          ", " + std::to_string(p.z()) + ")");
+  }
   const VertexAdjacency adjacency = ComputeVertexAdjacency(template_mesh);
   int usable = 0;
   for (int v = 0; v < template_mesh.NumVertices(); ++v) usable += adjacency.Degree(v) > 0;
@@ -276,6 +289,10 @@ EmbeddedGraph BuildEmbeddedGraphFromGraphMesh(
   for (int k = 0; k < graph_mesh.NumVertices(); ++k) {
     const int v = grid.Closest(graph_mesh.vertices[k],
                                [&](int i) { return !used[i] && adjacency.Degree(i) > 0; });
+    // -1 when every distance is inf or nan (a huge template): never an index.
+    if (v < 0)
+      throw Error("embedded graph mesh: expected a template vertex closest to graph vertex " +
+                  std::to_string(k) + ", found none (non-finite distances)");
     used[v] = 1;
     node_vertex[k] = v;
   }

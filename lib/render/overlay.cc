@@ -72,6 +72,7 @@ void FrameSink::Write(int frame, const cv::Mat& image) {
   }
   if (video_) {
     writer_.write(bgr);
+    ++frames_;
     return;
   }
   bgr = image;  // PNGs keep the exact size
@@ -89,6 +90,17 @@ void FrameSink::Close() {
   closed_ = true;
   if (!video_) return;
   writer_.release();
+  cv::VideoCapture check(temporary_, cv::CAP_FFMPEG);  // as ExtractVideoFrames: no camera probing
+  const int frames = check.isOpened() ? static_cast<int>(check.get(cv::CAP_PROP_FRAME_COUNT)) : -1;
+  check.release();
+  if (frames != frames_) {
+    std::filesystem::remove(temporary_);
+    throw Error(destination_ + ": cannot write the video (" +
+                (frames < 0
+                     ? std::string("it does not open")
+                     : std::to_string(frames) + " of " + std::to_string(frames_) + " frames") +
+                " when read back; is the disk full?)");
+  }
   RenameFile(temporary_, destination_);
 }
 

@@ -35,7 +35,9 @@ cv::Mat SideBySide(const std::vector<cv::Mat>& panels, int height);
 // Frames to FILE.mp4 (OpenCV's writer, mp4v; odd sides padded to even with black) or to a folder of
 // <frame:06d>.png. An .mp4 path whose codec cannot be opened falls back to PNGs in the folder of
 // that name without ".mp4"; the video is written under a temporary name and renamed by Close, so a
-// killed run leaves no half-written file at `path`.
+// killed run leaves no half-written file at `path`. Close reads the video back (OpenCV's writer
+// reports no failing write): one that does not open with every frame (a full disk) is an Error
+// "PATH: cannot write the video ..." and is removed.
 class FrameSink {
  public:
   FrameSink(const std::string& path, double fps);
@@ -50,6 +52,7 @@ class FrameSink {
   std::string destination_, temporary_;
   double fps_;
   bool video_ = false, closed_ = false;
+  int frames_ = 0;  // written to the video
   cv::VideoWriter writer_;
 };
 

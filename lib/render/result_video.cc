@@ -53,8 +53,7 @@ ResultVideoSummary RenderResultVideo(const ResultVideoOptions& options, std::ost
 
   ResultVideoSummary summary;
   summary.side_camera = side >= 0 ? sequence.rig().cameras[side].name : "";
-  const std::vector<int> picked =
-      ParseFrameSelection(options.frames, static_cast<int>(meshes.frame_ids.size()));
+  const std::vector<int> picked = SelectFramePositions(options.frames, meshes.frame_ids);
   FrameSink sink(options.out, sequence.info().fps);
   MeshOverlay overlay(options.opacity);
   for (size_t k = 0; k < picked.size(); ++k) {

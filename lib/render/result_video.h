@@ -15,7 +15,7 @@ struct ResultVideoOptions {
   // The second view; empty: the camera viewing most nearly at right angles to the input one
   // ("none": the input view alone).
   std::string side_camera;
-  std::string frames;  // a selection over the prediction's frames (a:b[:step]); empty: all
+  std::string frames;  // a selection by frame number among the prediction's; empty: all
   std::string out;     // FILE.mp4 or a folder
   int height = 480;    // of each panel, px
   double opacity = 0.75;

@@ -6,6 +6,14 @@
 //  - masks, when silhouettes (or the masks) are asked for: a missing, unreadable or wrongly
 //    sized mask is an Error naming the file (Sequence::ReadMask); a silhouette term without its
 //    mask would silently pull the surface towards nothing.
+//  - degenerate input goes on and is named in FrameObservations::warnings: a keypoint read as
+//    missing for its values (NaN, infinities, negative confidences; io/openpose.h) as
+//    "invalid_keypoint:<cam>/landmark <m>"; a mask without foreground ("empty_mask:<cam>": the
+//    person left the view, or the segmentation failed) or all foreground ("full_mask:<cam>") has
+//    no contour, so that camera gets no silhouette (an empty DistanceField, no contour pixels):
+//    its distance field would be the constant w + h at every boundary vertex, a cost of millions
+//    that pulls nowhere and stops the solver by its relative tolerance before the other cameras'
+//    silhouettes are fitted.
 // A free function rather than a Sequence member: FrameObservations belongs to the losses layer,
 // above io in the layer order (lib/CMakeLists.txt), and solve is the lowest layer on losses.
 #pragma once

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "core/error.h"
@@ -24,6 +25,9 @@ ceres::Solver::Summary SolveSparse(int iterations, bool log, ceres::Problem* pro
   solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   solver.max_num_iterations = iterations;
   solver.minimizer_progress_to_stdout = log;
+  // Quiet unless asked: a step that fails to evaluate (a landmark moved behind a camera) is
+  // rejected as the trust region should, and the report names such detections.
+  if (!log) solver.logging_type = ceres::SILENT;
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, problem, &summary);
@@ -116,12 +120,87 @@ MvblFrameResult MvblSolver::SolveFrame(const FrameObservations& observations,
                                   ? previous->node_translation
                                   : std::vector<double>(3 * graph_->NumNodes(), 0.0);
   }
-  if (options_.pose_stage) SolvePose(observations, previous == nullptr, &result);
-  if (options_.deformation_stage && graph_) SolveDeformation(observations, &result);
+  if (options_.deformation_stage && graph_ &&
+      observations.distance_fields.size() != static_cast<size_t>(rig_.Size()))
+    throw Error("mvbl: the deformation stage needs one mask per camera");
+  // A start that was never fitted (an initial pose) is no start: the frame begins as a first.
+  const bool first_frame = previous == nullptr || previous->status == kMvblInitial;
+  const MvblFrameResult start = result;
+  const auto warn = [&result](const std::string& warning) {
+    if (std::find(result.warnings.begin(), result.warnings.end(), warning) == result.warnings.end())
+      result.warnings.push_back(warning);
+  };
+  const auto keep_start = [&](const std::string& why) {
+    std::vector<std::string> warnings = std::move(result.warnings);
+    result = start;
+    result.warnings = std::move(warnings);
+    result.status = first_frame ? kMvblInitial : kMvblHeld;
+    if (!why.empty()) warn(why);
+  };
+  for (const std::string& warning : observations.warnings) warn(warning);
+
+  // Detections the losses can use: finite, confident enough. NaN and infinities (which the
+  // OpenPose reader already drops) and negative confidences count as missing.
+  FrameObservations usable = observations;
+  int cameras_with_detections = 0, last_camera = -1;
+  for (int c = 0; c < rig_.Size(); ++c) {
+    bool any = false;
+    for (size_t m = 0; m < usable.keypoints[c].size(); ++m) {
+      Eigen::Vector3d& d = usable.keypoints[c][m];
+      if (!d.allFinite() || d[2] < 0) {
+        warn("invalid_keypoint:" + rig_.cameras[c].name + "/landmark " + std::to_string(m));
+        d.setZero();
+      }
+      any |= EffectiveConfidence(d[2]) > 0;
+    }
+    if (any) ++cameras_with_detections, last_camera = c;
+  }
+  if (rig_.Size() == 1) warn("one_camera");
+  if (cameras_with_detections == 0) {
+    // Nothing places the person: the pose (and the deformation, which needs it) stays.
+    keep_start("no_detections");
+    return result;
+  }
+  if (cameras_with_detections == 1 && rig_.Size() > 1)
+    warn("detections_in_one_camera:" + rig_.cameras[last_camera].name);
+
+  try {
+    SolveStages(usable, first_frame, &result);
+  } catch (const Error& e) {  // one frame's failure must not end a sequence's fit
+    keep_start(std::string("solver_failed: ") + e.what());
+    return result;
+  }
+  bool finite = result.dofs.allFinite() && result.translation.allFinite();
+  for (const std::vector<double>* values : {&result.node_euler, &result.node_translation})
+    for (double v : *values) finite &= std::isfinite(v);
+  if (!finite) keep_start("non_finite_solution");
+  return result;
+}
+
+void MvblSolver::SolveStages(const FrameObservations& observations, bool first_frame,
+                             MvblFrameResult* result) {
+  if (options_.pose_stage) SolvePose(observations, first_frame, result);
+  // Detections whose landmark lies behind their camera at the pose: no projection to compare
+  // with (the keypoint functor refuses to evaluate there, and the keypoint-graph one would pull
+  // through the mirrored projection), so the later stages leave them out.
+  FrameObservations in_front = observations;
+  const std::vector<Eigen::Vector3d> landmarks = Landmarks(*result);
+  for (int c = 0; c < rig_.Size(); ++c) {
+    for (size_t m = 0; m < landmarks.size(); ++m) {
+      Eigen::Vector3d& d = in_front.keypoints[c][m];
+      if (EffectiveConfidence(d[2]) == 0.0 || rig_.cameras[c].Depth(landmarks[m]) > 0) continue;
+      d.setZero();
+      const std::string warning =
+          "behind_camera:" + rig_.cameras[c].name + "/landmark " + std::to_string(m);
+      if (std::find(result->warnings.begin(), result->warnings.end(), warning) ==
+          result->warnings.end())
+        result->warnings.push_back(warning);
+    }
+  }
+  if (options_.deformation_stage && graph_) SolveDeformation(in_front, result);
   if (options_.refinement_iterations > 0 && options_.pose_stage && options_.deformation_stage &&
       graph_)
-    SolveRefinement(observations, &result);
-  return result;
+    SolveRefinement(in_front, result);
 }
 
 void MvblSolver::SolvePose(const FrameObservations& observations, bool first_frame,
@@ -165,22 +244,30 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
     trial.dofs = initial;
     weighted.keypoints = observations.keypoints;
     for (int round = 0; round < options_.reweighting_rounds; ++round) {
-      energy.SetObservations(weighted);
-      if (pose_prior_) pose_prior_->SetTarget(initial);
-      energy.parameters().SetDofs(trial.dofs);
-      energy.parameters().translation() = trial.translation;
       if (first_frame && round == 0) {
         // Start t at the closed-form global alignment of the rest landmarks.
         const GlobalAlignment alignment = GlobalAlignment::FromDetections(
             rig_, weighted.keypoints, num_landmarks, kMinKeypointConfidence);
         MvblFrameResult probe = trial;
         probe.translation.setZero();
-        energy.parameters().translation() = alignment.Translation(Landmarks(probe));
+        trial.translation = alignment.Translation(Landmarks(probe));
       }
+      // A detection whose landmark lies behind its camera at the start cannot be evaluated (the
+      // keypoint functor refuses): left out of this round. Steps that would move a weighted
+      // landmark behind its camera fail to evaluate, and the solver rejects them.
+      const std::vector<Eigen::Vector3d> at_start = Landmarks(trial);
+      for (int c = 0; c < rig_.Size(); ++c)
+        for (int m = 0; m < num_landmarks; ++m)
+          if (rig_.cameras[c].Depth(at_start[m]) <= 0) weighted.keypoints[c][m][2] = 0.0;
+      energy.SetObservations(weighted);
+      if (pose_prior_) pose_prior_->SetTarget(initial);
+      energy.parameters().SetDofs(trial.dofs);
+      energy.parameters().translation() = trial.translation;
       if (round == 0 && &initial == &starts.front()) result->cost_before = energy.CostPerTerm();
       ceres::Solver::Options solver;
       solver.linear_solver_type = ceres::DENSE_QR;
       solver.max_num_iterations = options_.pose_iterations;
+      solver.logging_type = ceres::SILENT;  // see SolveSparse
       solver.num_threads = 1;
       ceres::Solver::Summary summary;
       ceres::Solve(solver, &energy.problem(), &summary);
@@ -191,16 +278,22 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
       const std::vector<Eigen::Vector3d> landmarks = Landmarks(trial);
       double cost = 0;
       for (int c = 0; c < rig_.Size(); ++c) {
+        const Camera& camera = rig_.cameras[c];
         for (int m = 0; m < num_landmarks; ++m) {
           const Eigen::Vector3d& d = observations.keypoints[c][m];
           const double sigma = EffectiveConfidence(d[2]);
           if (sigma == 0.0) continue;
-          const double error = (rig_.cameras[c].Project(landmarks[m]) - d.head<2>()).norm();
+          // Behind the camera: left out of the next round, and counted in the comparison of the
+          // restarts as a detection at the Huber threshold.
+          const bool behind = camera.Depth(landmarks[m]) <= 0;
+          const double error =
+              behind ? options_.huber_px : (camera.Project(landmarks[m]) - d.head<2>()).norm();
           const double w = error <= options_.huber_px ? 1.0 : options_.huber_px / error;
           cost += sigma * (error <= options_.huber_px
                                ? error * error
                                : options_.huber_px * (2 * error - options_.huber_px));
-          weighted.keypoints[c][m][2] = w * d[2] >= kMinKeypointConfidence ? w * d[2] : 0.0;
+          weighted.keypoints[c][m][2] =
+              !behind && w * d[2] >= kMinKeypointConfidence ? w * d[2] : 0.0;
         }
       }
       trial.cost_after = energy.CostPerTerm();
@@ -220,8 +313,6 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
 
 void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
-  if (observations.distance_fields.size() != static_cast<size_t>(rig_.Size()))
-    throw Error("mvbl: the deformation stage needs one mask per camera");
   if (!deformation_energy_) {
     deformation_energy_ =
         std::make_unique<FrameEnergy>(character_, graph_, rig_, observations, options_.weights,

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <memory>
+#include <string>
 
 #include <ceres/problem.h>
 
@@ -71,7 +72,22 @@ struct MvblOptions {
   bool log_solver = false;  // Ceres' progress and full reports of the sparse stages to stderr
 };
 
+// A frame's status: fitted, or, when it could not be fitted (no usable detection, a solution that
+// is not finite, a solver failure), the solution it started from kept: the previous frame's
+// ("held") or, with no fitted frame before it, the initial pose ("initial": the rest pose at
+// t = 0, undeformed). A frame after an initial one starts as a first frame does.
+constexpr const char* kMvblFitted = "fitted";
+constexpr const char* kMvblHeld = "held";
+constexpr const char* kMvblInitial = "initial";
+
 struct MvblFrameResult {
+  std::string status = kMvblFitted;
+  // What was degenerate in the frame, each once, in the order found: the observations' warnings
+  // (solve/frame_observations_io.h) and the solver's: "no_detections", "one_camera" (a rig of
+  // one), "detections_in_one_camera:<cam>", "behind_camera:<cam>/landmark <m>" (a detection whose
+  // fitted landmark lies behind its camera: it cannot be compared with a projection and is left
+  // out), "non_finite_solution", "solver_failed: <why>".
+  std::vector<std::string> warnings;
   Eigen::VectorXd dofs;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, mm
   std::vector<double> node_euler, node_translation;       // A, T (empty without a graph)
@@ -90,7 +106,8 @@ class MvblSolver {
 
   // Fits one frame; `previous` (may be null) is the last frame's solution. The deformation
   // stage's problem is built at the first frame and reused (its structure does not change
-  // between frames), so one solver fits one sequence at a time.
+  // between frames), so one solver fits one sequence at a time. Degenerate frames go on (see
+  // MvblFrameResult's status and warnings): the result is always finite.
   MvblFrameResult SolveFrame(const FrameObservations& observations,
                              const MvblFrameResult* previous);
 
@@ -101,6 +118,8 @@ class MvblSolver {
   std::vector<Eigen::Vector3d> Surface(const MvblFrameResult& result) const;
 
  private:
+  void SolveStages(const FrameObservations& observations, bool first_frame,
+                   MvblFrameResult* result);
   void SolvePose(const FrameObservations& observations, bool first_frame, MvblFrameResult* result);
   void SolveDeformation(const FrameObservations& observations, MvblFrameResult* result);
   void SolveRefinement(const FrameObservations& observations, MvblFrameResult* result);

@@ -35,11 +35,19 @@ void MvblOutputs::AddFrame(int frame, const MvblFrameResult& result,
   }
   meshes.frame_ids.push_back(frame);
   meshes.frames.push_back(std::move(surface));
-  report["frames"][std::to_string(frame)] = frame_report;
+  nlohmann::json entry = nlohmann::json::object(), seconds = nlohmann::json::object();
+  for (const auto& [key, value] : frame_report.items()) {
+    const bool timing = key.size() > 8 && key.compare(key.size() - 8, 8, "_seconds") == 0;
+    (timing ? seconds : entry)[key] = value;
+  }
+  report["frames"][std::to_string(frame)] = entry;
+  if (!seconds.empty()) timings["frames"][std::to_string(frame)] = seconds;
 }
 
 nlohmann::json MvblFrameReport(const MvblFrameResult& r) {
-  return {{"cost_before", CostsToJson(r.cost_before)},
+  return {{"status", r.status},
+          {"warnings", r.warnings},
+          {"cost_before", CostsToJson(r.cost_before)},
           {"cost_after", CostsToJson(r.cost_after)},
           {"translation_mm", {r.translation.x(), r.translation.y(), r.translation.z()}},
           {"pose_iterations", r.pose_iterations},
@@ -57,6 +65,7 @@ void WriteMvblOutputs(const std::string& out, const MvblOutputs& o) {
   WriteSkeletoolMeshes(out + "/meshes.meshes", o.meshes);
   WriteFramePoints(out + "/landmarks3d.json", o.landmarks);
   WriteJsonFile(out + "/report.json", o.report);
+  if (!o.timings["frames"].empty()) WriteJsonFile(out + "/timings.json", o.timings);
 }
 
 MvblOutputs MergeMvblOutputs(const std::vector<std::string>& dirs) {
@@ -85,6 +94,12 @@ MvblOutputs MergeMvblOutputs(const std::vector<std::string>& dirs) {
       throw Error(dir + "/report.json: expected \"frames\", an object by frame number");
     for (const auto& [frame, entry] : report["frames"].items())
       merged.report["frames"][frame] = entry;
+    if (std::filesystem::exists(dir + "/timings.json")) {
+      const nlohmann::json timings = ReadJsonFile(dir + "/timings.json");
+      if (timings.is_object() && timings.contains("frames") && timings["frames"].is_object())
+        for (const auto& [frame, entry] : timings["frames"].items())
+          merged.timings["frames"][frame] = entry;
+    }
   }
   return merged;
 }

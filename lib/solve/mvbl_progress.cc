@@ -1,6 +1,12 @@
 #include "solve/mvbl_progress.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -29,6 +35,9 @@ MvblProgressFrame FrameFromJson(const nlohmann::json& j) {
   f.result.node_euler = j.at("A").get<std::vector<double>>();
   f.result.node_translation = j.at("T").get<std::vector<double>>();
   f.report = j.at("report");
+  // The status decides how the next frame starts (after an initial pose, as a first frame).
+  f.result.status = f.report.value("status", std::string(kMvblFitted));
+  f.result.warnings = f.report.value("warnings", std::vector<std::string>());
   return f;
 }
 
@@ -58,6 +67,10 @@ std::vector<MvblProgressFrame> ReadMvblProgress(const std::string& path,
   std::ifstream in(path);
   std::string line;
   if (!in || !std::getline(in, line)) return done;
+  // A header cut by a kill (as the writer made it before writing it atomically): nothing fitted.
+  const std::string expected = header.dump();
+  if (in.eof() && line.size() < expected.size() && expected.compare(0, line.size(), line) == 0)
+    return done;
   // A discarded (unparsable) value compares unequal to nothing, hence the explicit test.
   const nlohmann::json found = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
   if (found.is_discarded() || found != header)
@@ -86,18 +99,32 @@ std::vector<MvblProgressFrame> ReadMvblProgress(const std::string& path,
 
 MvblProgressWriter::MvblProgressWriter(const std::string& path, const nlohmann::json& header,
                                        bool append)
-    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
-  if (!append) out_ << header.dump() << "\n";
-  if (!out_) throw Error(path + ": cannot write the progress file");
+    : path_(path) {
+  if (!append) WriteStringAtomically(path, header.dump() + "\n");
+  fd_ = open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0)
+    throw Error(path + ": cannot write the progress file (" + std::strerror(errno) + ")");
+}
+
+MvblProgressWriter::~MvblProgressWriter() {
+  if (fd_ >= 0) close(fd_);
 }
 
 void MvblProgressWriter::Write(const MvblProgressFrame& frame) {
-  out_ << FrameToJson(frame).dump() << "\n" << std::flush;
-  if (!out_) throw Error(path_ + ": cannot write the progress file");
+  const std::string line = FrameToJson(frame).dump() + "\n";
+  for (size_t done = 0; done < line.size();) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw Error(path_ + ": cannot write the progress file (" +
+                  std::strerror(n < 0 ? errno : ENOSPC) + ")");
+    done += static_cast<size_t>(n);
+  }
 }
 
 void MvblProgressWriter::Remove() {
-  out_.close();
+  if (fd_ >= 0) close(fd_);
+  fd_ = -1;
   std::filesystem::remove(path_);
 }
 

@@ -11,7 +11,6 @@
 // Doubles are written with round-trip precision, so a resumed run produces the same outputs.
 #pragma once
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -47,25 +46,33 @@ struct MvblProgressFrame {
 };
 
 // The frames already fitted for the request of `header` (its header's "frames" in order), from
-// `path`: none when the file is absent or empty. Reading stops at the first line that is torn,
-// not JSON or not the next frame, and the file is rewritten without it and what follows. Throws
-// Error "<path>:1: expected the progress of this request ..." when the header differs.
+// `path`: none when the file is absent, empty or holds a cut header. Reading stops at the first
+// line that is torn, not JSON or not the next frame, and the file is rewritten without it and what
+// follows. Throws Error "<path>:1: expected the progress of this request ..." when the header
+// differs.
 std::vector<MvblProgressFrame> ReadMvblProgress(const std::string& path,
                                                 const nlohmann::json& header);
 
-// Appends fitted frames to a progress file, one flushed line each.
+// Appends fitted frames to a progress file, one line each, written by a single write(2) in
+// append mode: a kill leaves whole lines (only a full disk or a power cut can tear the last one,
+// which ReadMvblProgress then drops).
 class MvblProgressWriter {
  public:
-  // Starts `path` afresh with `header`, or with `append` continues it after ReadMvblProgress.
-  // Throws Error naming the file when it cannot be written.
+  // Starts `path` afresh with `header` (written atomically, so the header is never torn), or with
+  // `append` continues it after ReadMvblProgress. Throws Error naming the file when it cannot be
+  // written.
   MvblProgressWriter(const std::string& path, const nlohmann::json& header, bool append);
+  ~MvblProgressWriter();
+  MvblProgressWriter(const MvblProgressWriter&) = delete;
+  MvblProgressWriter& operator=(const MvblProgressWriter&) = delete;
+  // Throws Error "PATH: cannot write the progress file (REASON)".
   void Write(const MvblProgressFrame& frame);
   // Closes and removes the file, once the outputs are complete.
   void Remove();
 
  private:
   std::string path_;
-  std::ofstream out_;
+  int fd_ = -1;
 };
 
 }  // namespace deepcap

@@ -230,6 +230,121 @@ json.dump(r,open(sys.argv[2],'w'))" "$tmp/r1/report.json" "$tmp/shifted/report.j
   check "eval compare" grep -q "^B .* 100.00 " "$tmp/compare.txt"
   check "eval needs landmarks" fails_with "landmarks3d.json" "$bin" eval --dataset="$tmp/seq" \
     --prediction="$tmp/empty" --out="$tmp/eval2.json"
+  # Degenerate footage (issue 15): frame 0 without any detection, frame 1 with NaN, Infinity and
+  # a negative confidence in cam00's OpenPose file (as Python's json writes them), frame 2 with
+  # the person gone from cam01 (no detection, an empty mask). mvbl and infer go on, name what was
+  # degenerate per frame in report.json and write no NaN.
+  cp -r "$tmp/seq" "$tmp/dg"
+  python3 - "$tmp/dg" <<'PY'
+import json, struct, sys, zlib
+seq = sys.argv[1]
+def keypoints(cam, frame): return f"{seq}/keypoints/{cam}/{frame:06d}_keypoints.json"
+def nobody(cam, frame): json.dump({"version": 1.3, "people": []}, open(keypoints(cam, frame), "w"))
+nobody("cam00", 0)
+nobody("cam01", 0)
+j = json.load(open(keypoints("cam00", 1)))
+k = j["people"][0]["pose_keypoints_2d"]
+k[15], k[19], k[23] = float("nan"), float("inf"), -0.5  # x of 5, y of 6, confidence of 7
+json.dump(j, open(keypoints("cam00", 1), "w"))
+nobody("cam01", 2)
+mask = f"{seq}/masks/cam01/000002.png"
+w, h = struct.unpack(">II", open(mask, "rb").read()[16:24])
+chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+open(mask, "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
+                       + chunk(b"IDAT", zlib.compress(b"\0" * (w + 1) * h)) + chunk(b"IEND", b""))
+PY
+  all_finite() {  # all_finite DIR: landmarks3d.json and meshes.meshes hold finite numbers only
+    python3 -c "import json,math,sys
+l=json.load(open(sys.argv[1]+'/landmarks3d.json'))
+ok=all(math.isfinite(x) for f in l.values() for p in f.values() for x in p)
+ok&=all(math.isfinite(float(x)) for line in open(sys.argv[1]+'/meshes.meshes').readlines()[1:] for x in line.split())
+sys.exit(not ok)" "$1"
+  }
+  report_check() {  # report_check REPORT CONDITION: a Python condition on f, the report's frames
+    python3 -c "import json,sys; f=json.load(open(sys.argv[1]))['frames']; sys.exit(not ($2))" "$1"
+  }
+  "$bin" mvbl --dataset="$tmp/dg" --out="$tmp/dg_mvbl" > /dev/null 2>&1
+  check "mvbl degenerate: no detections at the first frame" report_check "$tmp/dg_mvbl/report.json" \
+    "f['0']['status'] == 'initial' and f['0']['warnings'] == ['no_detections']"
+  check "mvbl degenerate: NaN, Infinity, negative confidence" report_check "$tmp/dg_mvbl/report.json" \
+    "f['1']['status'] == 'fitted' and f['1']['warnings'] == ['invalid_keypoint:cam00/landmark %d' % m for m in (5, 6, 7)]"
+  check "mvbl degenerate: the person left a camera" report_check "$tmp/dg_mvbl/report.json" \
+    "f['2']['status'] == 'fitted' and f['2']['warnings'] == ['empty_mask:cam01', 'detections_in_one_camera:cam00']"
+  check "mvbl degenerate: no NaN" all_finite "$tmp/dg_mvbl"
+  "$bin" mvbl --dataset="$tmp/seq" --cameras=cam00 --stages=pose --out="$tmp/dg_one" > /dev/null 2>&1
+  check "mvbl one camera" report_check "$tmp/dg_one/report.json" \
+    "all(e['status'] == 'fitted' and e['warnings'] == ['one_camera'] for e in f.values())"
+  # Frames 100 and 101 (numbers that are not positions), 3 cameras.
+  "$bin" synth --recipe="$here/datasets/cmu_bcn_studio.json" --frames=100:102 --cameras=3 \
+    --out="$tmp/num" > /dev/null 2>&1
+  # cam01 moved into the person: the landmarks behind it ended the fit ("frame 100: the keypoint
+  # term cannot be evaluated: a landmark is behind a camera"); they are left out and named.
+  cp -r "$tmp/num" "$tmp/behind"
+  python3 - "$tmp/behind" <<'PY'
+import json, sys
+seq = sys.argv[1]
+points = list(json.load(open(seq + "/gt/landmarks3d.json"))["100"].values())
+centre = [sum(p[i] for p in points) / len(points) for i in range(3)]
+lines = open(seq + "/calibration.calibration").read().split("\n")
+camera = None
+for i, line in enumerate(lines):
+    if line.startswith("name"): camera = line.split()[1]
+    if camera == "cam01" and line.strip().startswith("extrinsic"):
+        v = [float(x) for x in line.split()[1:]]
+        for r in range(3): v[4 * r + 3] = -sum(v[4 * r + q] * centre[q] for q in range(3))
+        lines[i] = "  extrinsic   " + " ".join(repr(x) for x in v)
+open(seq + "/calibration.calibration", "w").write("\n".join(lines))
+PY
+  check "mvbl landmark behind a camera goes on" "$bin" mvbl --dataset="$tmp/behind" --stages=pose \
+    --out="$tmp/behind_mvbl" > /dev/null 2>&1
+  check "mvbl names landmarks behind a camera" report_check "$tmp/behind_mvbl/report.json" \
+    "any(w.startswith('behind_camera:cam01/landmark ') for e in f.values() for w in e['warnings'])"
+  check "mvbl behind a camera: no NaN" all_finite "$tmp/behind_mvbl"
+  "$bin" infer --run="$tmp/run" --dataset="$tmp/dg" --out="$tmp/dg_inf" > /dev/null 2>&1
+  check "infer holds a frame without detections" report_check "$tmp/dg_inf/report.json" \
+    "f['0']['status'] == 'held' and f['0']['held_from'] == 1 and f['0']['warnings'] == ['no_detections']"
+  check "infer names NaN, Infinity, negative confidence" report_check "$tmp/dg_inf/report.json" \
+    "f['1']['status'] == 'predicted' and f['1']['warnings'] == ['invalid_keypoint:cam00/landmark %d' % m for m in (5, 6, 7)]"
+  check "infer degenerate: every frame, no NaN" all_finite "$tmp/dg_inf"
+  check "eval scores the held frames" "$bin" eval --dataset="$tmp/seq" --prediction="$tmp/dg_inf" \
+    --pose_every=1 --surface_every=1 --out="$tmp/dg_eval.json"
+  # eval still refuses a NaN prediction (null in JSON), naming the frame and the landmark.
+  mkdir -p "$tmp/nan_pred"
+  cp "$tmp/dg_inf/meshes.meshes" "$tmp/nan_pred/"
+  name=$(python3 -c "import json,sys; l=json.load(open(sys.argv[1])); n=sorted(l['1'])[0]; l['1'][n][1]=None
+json.dump(l,open(sys.argv[2],'w')); print(n)" "$tmp/dg_inf/landmarks3d.json" "$tmp/nan_pred/landmarks3d.json")
+  check "eval refuses NaN by frame and landmark" fails_with "frame 1, '$name'" "$bin" eval \
+    --dataset="$tmp/seq" --prediction="$tmp/nan_pred" --pose_every=1 --out="$tmp/nan_eval.json"
+  # --frames selects by frame number on every command that reads a sequence or a prediction.
+  keys_are() { [ "$(json_value "$1" ".keys().__str__()")" = "dict_keys($2)" ]; }
+  "$bin" mvbl --dataset="$tmp/num" --frames=101:102 --stages=pose --out="$tmp/num_mvbl" > /dev/null 2>&1
+  check "mvbl frames by number" keys_are "$tmp/num_mvbl/landmarks3d.json" "['101']"
+  check "mvbl unknown frame number" fails_with "^deepcap mvbl: error: --frames '0:2': selects no frame \(the frame numbers are 100\.\.101, 2 frames\)$" \
+    "$bin" mvbl --dataset="$tmp/num" --frames=0:2 --out="$tmp/num_x"
+  "$bin" infer --run="$tmp/run" --dataset="$tmp/num" --frames=100 --out="$tmp/num_inf" > /dev/null 2>&1
+  check "infer frames by number" keys_are "$tmp/num_inf/landmarks3d.json" "['100']"
+  check "infer unknown frame number" fails_with "frame 1 is not in the sequence \(the frame numbers are 100\.\.101" \
+    "$bin" infer --run="$tmp/run" --dataset="$tmp/num" --frames=1 --out="$tmp/num_x"
+  check "train frames by number" "$bin" train --net=posenet --dataset="$tmp/num" --frames=101 \
+    --iterations=1 --batch=1 --mean_pose_frames=0 --out="$tmp/num_run" > /dev/null 2>&1
+  check "train unknown frame number" fails_with "frames '0:1'.*frame numbers are 100\.\.101" "$bin" train \
+    --net=posenet --dataset="$tmp/num" --frames=0:1 --out="$tmp/num_run2"
+  check "adapt unknown frame number" fails_with "frames '0:1'.*frame numbers are 100\.\.101" "$bin" adapt \
+    --run="$tmp/run" --dataset="$tmp/num" --input_camera=cam00 --frames=0:1 --out="$tmp/num_adapt"
+  "$bin" check-labels --dataset="$tmp/num" --frames=100 --out="$tmp/num_labels.json" > /dev/null 2>&1
+  check "check-labels frames by number" [ -s "$tmp/num_labels.json" ]
+  check "check-labels unknown frame number" fails_with "frame numbers are 100\.\.101" "$bin" check-labels \
+    --dataset="$tmp/num" --frames=0 --out="$tmp/num_labels2.json"
+  "$bin" render --dataset="$tmp/num" --prediction="$tmp/num_mvbl" --frames=101 --height=60 \
+    --out="$tmp/num_render" > /dev/null 2>&1
+  check "render frames by number" bash -c "ls '$tmp'/num_render/*101*.png > /dev/null"
+  check "render unknown frame number" fails_with "frame numbers are 101\.\.101, 1 frames" "$bin" render \
+    --dataset="$tmp/num" --prediction="$tmp/num_mvbl" --frames=100 --out="$tmp/num_render2"
+  "$bin" export --prediction="$tmp/num_mvbl" --character="$bcn" --format=obj --frames=101 \
+    --out="$tmp/num_obj" > /dev/null
+  check "export frames by number" [ -f "$tmp/num_obj/000101.obj" ]
+  check "export unknown frame number" fails_with "frame numbers are 101\.\.101" "$bin" export \
+    --prediction="$tmp/num_mvbl" --character="$bcn" --format=obj --frames=0 --out="$tmp/num_obj2"
 fi
 
 check "missing character" fails_with "not found" "$bin" info --character="$tmp/none.character"

@@ -54,6 +54,20 @@ TEST(SelectFrameNumbers, ErrorsShowTheValidNumbers) {
   EXPECT_THROW(SelectFrameNumbers("1:2:3:4", available), Error);
 }
 
+TEST(SelectFramePositions, FindsTheSelectedNumbersInTheList) {
+  const std::vector<int> available = {800, 801, 802, 810};
+  EXPECT_EQ(SelectFramePositions("801:803", available), (std::vector<int>{1, 2}));
+  EXPECT_EQ(SelectFramePositions("810,800", available), (std::vector<int>{3, 0}));
+  EXPECT_EQ(SelectFramePositions("", available), (std::vector<int>{0, 1, 2, 3}));
+  try {
+    SelectFramePositions("1:3", available);  // positions are not numbers
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--frames '1:3': selects no frame (the frame numbers are 800..810, 4 frames)");
+  }
+}
+
 TEST(Shard, ParsesIOverN) {
   EXPECT_EQ(ParseShard("").index, 0);
   EXPECT_EQ(ParseShard("").count, 1);

@@ -16,6 +16,13 @@ namespace {
 // A 16 MB block, as a training step's activations are, comes from the heap rather than from its
 // own mapping, and freeing it keeps the heap: the next step reuses the pages.
 TEST(KeepFreedHeapForReuse, BlocksOfTensorSizeStayInTheHeap) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizer's allocator replaces glibc's heap";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+  GTEST_SKIP() << "the sanitizer's allocator replaces glibc's heap";
+#endif
+#endif
   KeepFreedHeapForReuse();
   const size_t bytes = 16 << 20;
   const struct mallinfo2 before = mallinfo2();

@@ -6,12 +6,14 @@
 
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 
 #include "core/error.h"
-#include "model/kinematics.h"
 #include "layers/skinning.h"
+#include "model/kinematics.h"
 #include "test_data.h"
 
 namespace deepcap {
@@ -139,7 +141,8 @@ double MaxAnimationError(const std::string& path, double fps, const std::vector<
     ComputeWorldFromJoint(character.skeleton, motion.frames[frame].data(), &pose);
     std::vector<Eigen::Vector3d> posed;
     ComputeBoneTransforms(character.skin, pose, rest, &bones);
-    SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kLinearBlend, &posed);
+    SkinPoints(character.skin, bones, character.mesh.vertices, SkinningMethod::kLinearBlend,
+               &posed);
     const std::vector<Eigen::Vector3d> expected =
         AssimpSkinnedVertices(scene, animation, frame / motion.fps * ticks, report.mm_per_unit);
     for (int i = 0; i < character.mesh.NumVertices(); ++i) {
@@ -320,6 +323,42 @@ TEST(AssimpCharacterTest, ReportsRestPoseThatIsNotTheBindPose) {
   EXPECT_NO_THROW(character.Validate());
   EXPECT_EQ(character.skin.NumBones(), 14);
   EXPECT_GT(report.max_bind_mismatch_units, 1.0);
+}
+
+// The BCN character with `from` (first occurrence at or after `after`) replaced by `to`, written
+// next to a copy of nothing else (the .X has no external textures the reader needs).
+std::string MutatedBcn(const std::string& name, const std::string& after, const std::string& from,
+                       const std::string& to) {
+  std::ifstream in(BcnPath(), std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t start = text.find(after);
+  EXPECT_NE(start, std::string::npos) << after;
+  const size_t at = text.find(from, start);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (start == std::string::npos || at == std::string::npos) return BcnPath();
+  text.replace(at, from.size(), to);
+  const std::string path = testing::TempDir("assimp_bcn_" + name) + "/BCN_Epileptic.X";
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// Mutation check: NaN or huge positions went through skinning into every posed mesh; a
+// SkinWeights count one short was read silently.
+TEST(AssimpCharacterTest, RefusesCorruptBcnValues) {
+  DEEPCAP_REQUIRE_FILE(BcnPath());
+  const std::string nan_position =
+      MutatedBcn("nan_position", "Mesh mesh_Torso {", "-0.256081;", "nan;");
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(nan_position); }),
+              HasSubstr(nan_position + ": expected vertex positions finite and within +-1e7, "
+                                       "found mesh "));
+  const std::string huge_position =
+      MutatedBcn("huge_position", "Mesh mesh_Torso {", "-0.256081;", "1e30;");
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(huge_position); }),
+              HasSubstr(huge_position + ": expected vertex positions finite and within +-1e7"));
+  const std::string short_count =
+      MutatedBcn("short_count", "SkinWeights W-B_Finger3_Left", "   29;", "   28;");
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(short_count); }),
+              HasSubstr(short_count + ": expected"));
 }
 
 TEST(AssimpCharacterTest, ErrorsNameTheFile) {

@@ -272,6 +272,18 @@ TEST(BvhTest, RefusesNonFiniteNumbers) {
   }
 }
 
+// Mutation check: a finite channel value of 1e308 was accepted and posed joints as nan.
+TEST(BvhTest, RefusesAbsurdChannelValues) {
+  std::string text = kSmall;
+  const std::string row = "1 2 3 90 0 0 0 0 0 90";
+  text.replace(text.find(row), row.size(), "1 2 3 90 0 0 0 0 0 1e308");
+  const std::string path = WriteTemp("bvh_absurd", text);
+  EXPECT_THAT(ErrorOf(path),
+              HasSubstr(path + ":29: expected channel values within +-1e6 (DOFs in m or radians) "
+                               "in frame "));
+  EXPECT_THAT(ErrorOf(path), HasSubstr("found '1e308'"));
+}
+
 TEST(BvhTest, BadInputs) {
   struct Case {
     std::string from, to, message;

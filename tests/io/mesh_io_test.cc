@@ -157,6 +157,21 @@ TEST(ObjTest, RoundTripsWithoutTexcoords) {
   ExpectSameMesh(ReadObj(dir + "/plain.obj"), mesh);
 }
 
+// Mutation check: 1e308 is finite, so the OBJ reader passed it on and the graph builder then
+// wrote through used[-1].
+TEST(ObjTest, RefusesAbsurdCoordinates) {
+  const std::string dir = testing::TempDir("obj_far");
+  for (const char* bad : {"1e308", "-2e7"}) {
+    const std::string path =
+        WriteText(dir, "far.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 ") + bad + " 0\nf 1 2 3\n");
+    EXPECT_THAT(ErrorOf([&] { ReadObj(path); }),
+                HasSubstr(path + ":3: expected vertex coordinates within +-1e7, found 'v 0 " + bad +
+                          " 0'"));
+  }
+  const std::string edge = WriteText(dir, "edge.obj", "v 0 0 0\nv 1e7 0 0\nv 0 -1e7 0\nf 1 2 3\n");
+  EXPECT_EQ(ReadObj(edge).NumVertices(), 3);
+}
+
 TEST(ObjTest, BadInputNamesFileLineAndExpectation) {
   const std::string dir = testing::TempDir("obj_bad");
   const std::string bad_number = WriteText(dir, "n.obj", "v 0 0 0\nv 1 2 x\n");
@@ -382,6 +397,48 @@ TEST(AssimpMeshTest, MergesMeshesInWorldCoordinates) {
   // The nodes turn the parts z-up and move the head: this naive placement is not the skinned
   // rest pose (see assimp_character.h), which is 378 mm deep.
   EXPECT_GT(mesh.Bounds().sizes().y(), 600.0 / 1000.0);
+}
+
+// A tetrahedron as OFF, with `faces` as the declared face count and `body` after the vertices.
+std::string Off(int faces, const std::string& vertices, const std::string& body) {
+  return "OFF\n4 " + std::to_string(faces) + " 0\n" + vertices + body;
+}
+constexpr char kOffVertices[] = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+constexpr char kOffFaces[] = "3 0 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n";
+
+// Mutation check: a truncated OFF or one whose face count was raised reached assimp's
+// TriangulateProcess unvalidated and aborted on its ai_assert; an out-of-range index was clamped
+// to the last vertex and a bad corner count dropped the face, both silently.
+TEST(AssimpMeshTest, RefusesTruncatedOrInconsistentOff) {
+  const std::string dir = testing::TempDir("mesh_bad_off");
+  const std::string good = WriteText(dir, "good.off", Off(4, kOffVertices, kOffFaces));
+  EXPECT_EQ(ReadMeshWithAssimp(good).NumFaces(), 4);
+  const std::string raised = WriteText(dir, "raised.off", Off(5, kOffVertices, kOffFaces));
+  EXPECT_THAT(ErrorOf([&] { ReadMeshWithAssimp(raised); }), HasSubstr(raised + ": expected"));
+  const std::string truncated =
+      WriteText(dir, "truncated.off", Off(4, kOffVertices, "3 0 1 2\n3 0 1 3\n3 0"));
+  EXPECT_THAT(ErrorOf([&] { ReadMeshWithAssimp(truncated); }), HasSubstr(truncated + ": expected"));
+  const std::string index =
+      WriteText(dir, "index.off", Off(4, kOffVertices, "3 0 1 2\n3 0 1 3\n3 0 2 7\n3 1 2 3\n"));
+  EXPECT_THAT(ErrorOf([&] { ReadMeshWithAssimp(index); }),
+              HasSubstr(index + ": expected a scene assimp reads without errors, found: "));
+  const std::string corners =
+      WriteText(dir, "corners.off", Off(4, kOffVertices, "3 0 1 2\nnan 0 1 3\n3 0 2 3\n3 1 2 3\n"));
+  EXPECT_THAT(ErrorOf([&] { ReadMeshWithAssimp(corners); }), HasSubstr(corners + ": expected"));
+}
+
+// Mutation check: inf or 1e308 coordinates passed through to the graph builder.
+TEST(AssimpMeshTest, RefusesNonFiniteOrAbsurdCoordinates) {
+  const std::string dir = testing::TempDir("mesh_far_off");
+  for (const char* bad : {"inf", "-1e308", "2e7"}) {
+    const std::string path =
+        WriteText(dir, std::string("far") + bad + ".off",
+                  Off(4, std::string("0 0 0\n1 0 0\n0 ") + bad + " 0\n0 0 1\n", kOffFaces));
+    EXPECT_THAT(ErrorOf([&] { ReadMeshWithAssimp(path); }),
+                HasSubstr(path + ": expected vertex coordinates finite and within +-1e7, found "
+                                 "vertex "))
+        << bad;
+  }
 }
 
 TEST(MeshIoTest, MissingOrNonMeshFilesNameTheFile) {

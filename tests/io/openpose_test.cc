@@ -152,10 +152,39 @@ TEST(OpenPoseTest, DegenerateKeypointsReadAsMissingDetections) {
   EXPECT_EQ(k[3], Eigen::Vector3d(10, 20, 0));  // a negative confidence is 0
   EXPECT_EQ(k[4], Eigen::Vector3d(30, 40, 0.7));
   EXPECT_EQ(k[5], Eigen::Vector3d(1, 2, 0.5));
+  EXPECT_EQ(people[0].degenerate, (std::vector<int>{0, 1, 2, 3}));
   // Within the bound, keypoints are kept as detected.
   const std::vector<PersonKeypoints> edge =
       ParseOpenPoseJson("x.json", R"({"people":[{"pose_keypoints_2d":)" + Flat(75, "-1e7") + "}]}");
   EXPECT_EQ(edge[0].keypoints[0], Eigen::Vector3d(-1e7, -1e7, 0));
+}
+
+// Issue 15: NaN and infinities as writers spell them (Python's NaN/Infinity, printf's nan/inf,
+// JavaScript's null) made the whole file invalid JSON, so mvbl stopped at the frame; a +inf
+// confidence passed through as a weight of infinity. They read as missing detections, listed.
+TEST(OpenPoseTest, NonFiniteValuesReadAsMissingDetections) {
+  std::string flat = "[NaN,5,0.9, 5,Infinity,0.9, 5,6,-Infinity, 7,8,nan, 1,2,-nan, 3,4,inf";
+  flat += ", -inf,1,0.5, 9,9,null, 2,3,-nan(ind), 10,20,0.7";
+  for (int k = 10; k < kBody25Count; ++k) flat += ",1,2,0.5";
+  flat += "]";
+  // Words inside strings are names, not numbers: they stay.
+  const std::vector<PersonKeypoints> people = ParseOpenPoseJson(
+      "x.json", R"({"version":"NaN inf","people":[{"pose_keypoints_2d":)" + flat + "}]}");
+  ASSERT_EQ(people.size(), 1u);
+  const std::vector<Eigen::Vector3d>& k = people[0].keypoints;
+  for (int i : {0, 1, 6})
+    EXPECT_EQ(k[i], Eigen::Vector3d::Zero()) << i;  // a non-finite coordinate: no detection
+  EXPECT_EQ(k[2], Eigen::Vector3d(5, 6, 0));        // a non-finite confidence: 0
+  EXPECT_EQ(k[3], Eigen::Vector3d(7, 8, 0));
+  EXPECT_EQ(k[5], Eigen::Vector3d(3, 4, 0));
+  EXPECT_EQ(k[9], Eigen::Vector3d(10, 20, 0.7));
+  EXPECT_EQ(people[0].degenerate, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
+  for (const Eigen::Vector3d& keypoint : k) EXPECT_TRUE(keypoint.allFinite());
+  // A word that is no number is still invalid JSON, and a string still no number.
+  EXPECT_THAT(ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + Flat(75, "nope") + "}]}"),
+              HasSubstr("frame_000.json:1: expected valid JSON"));
+  EXPECT_THAT(ErrorOf(R"({"people":[{"pose_keypoints_2d":)" + Flat(75, "\"NaN\"") + "}]}"),
+              HasSubstr("expected people[0].pose_keypoints_2d[0] as a number, found '\"NaN\"'"));
 }
 
 TEST(OpenPoseTest, BadInputs) {

@@ -764,7 +764,11 @@ TEST_P(RetargetCaptureTest, FollowsTheCaptureOnEachCharacter) {
 INSTANTIATE_TEST_SUITE_P(Captures, RetargetCaptureTest,
                          ::testing::Values(CaptureCase{"Boxing_Toes.bvh", "bcn", "vicon"},
                                            CaptureCase{"Boxing_Toes.bvh", "ddc", "vicon"},
-                                           CaptureCase{"01_01.bvh", "ddc", "cmu"}));
+                                           CaptureCase{"01_01.bvh", "ddc", "cmu"}),
+                         // Readable names (ctest runs each by name): bcn_vicon, ddc_cmu, ...
+                         [](const ::testing::TestParamInfo<CaptureCase>& info) {
+                           return std::string(info.param.character) + "_" + info.param.convention;
+                         });
 
 TEST(RetargetConventionTest, SourceFacingAwayTurnsTheTargetToFaceLikeIt) {
   DEEPCAP_REQUIRE_FILE(testing::AssimpModelPath("X/BCN_Epileptic.X"));

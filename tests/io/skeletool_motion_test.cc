@@ -95,7 +95,9 @@ TEST(SkeletoolMotion, RoundTripIsExact) {
   Motion motion;
   motion.frame_ids = {3, 4, 0};
   Eigen::VectorXd awkward(6);
-  awkward << 0.1 + 0.2, 1.0 / 3.0, -1e-300, std::numeric_limits<double>::denorm_min(), 1e300, -0.0;
+  // Within kMaxMotionDofValue (1e300 is refused since the reader bounds DOFs).
+  awkward << 0.1 + 0.2, 1.0 / 3.0, -1e-300, std::numeric_limits<double>::denorm_min(),
+      999999.0 + 1.0 / 7.0, -0.0;
   motion.frames = {awkward, Eigen::VectorXd::Constant(6, 2.5),
                    Eigen::VectorXd::LinSpaced(6, -1, 1)};
   WriteSkeletoolMotion(dir + "/awkward.motion", motion);
@@ -152,6 +154,20 @@ TEST(SkeletoolMotion, RefusesNonFiniteDofValues) {
                 AllOf(HasSubstr("small.motion:3: expected DOF value (a finite number), found '"),
                       HasSubstr(std::string(bad) + "'")));
   }
+}
+
+// Mutation check: a finite but absurd DOF (1e308, in ddc.motion or a pose --motion) was accepted
+// and posed every mesh and marker as nan.
+TEST(SkeletoolMotion, RefusesAbsurdDofValues) {
+  for (const char* bad : {"1e308", "-1e308", "1000001"}) {
+    EXPECT_THAT(ParseError(std::string("Skeletool Motion File V1.0\n0 1 2\n1 1 ") + bad + "\n"),
+                HasSubstr(std::string("small.motion:3: expected DOF value 1 within +-1e6 "
+                                      "(radians or mm), found '") +
+                          bad + "'"));
+  }
+  // Large but real values (a 10 m root offset in mm, many turns) still read.
+  EXPECT_EQ(ParseSkeletoolMotion("m", "Skeletool Motion File V1.0\n0 10000 -62.8\n").frames[0][0],
+            10000.0);
 }
 
 // Issue 15: a repeated or negative frame index was accepted.

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text_file.h"
 #include "io/deformation_io.h"
 #include "io/json_util.h"
 #include "io/skeletool_meshes.h"
@@ -20,14 +21,11 @@
 namespace deepcap {
 namespace {
 
-// log.csv without the four timing columns.
+// log.csv's lines: the losses and learning rate (the four timing columns are in timing.csv).
 std::vector<std::string> LossColumns(const std::string& log_csv) {
   std::ifstream in(log_csv);
   std::vector<std::string> rows;
-  for (std::string line; std::getline(in, line);) {
-    for (int i = 0; i < 4; ++i) line = line.substr(0, line.rfind(','));
-    rows.push_back(line);
-  }
+  for (std::string line; std::getline(in, line);) rows.push_back(line);
   return rows;
 }
 
@@ -58,6 +56,8 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   const std::vector<std::string> whole = LossColumns(options.out + "/log.csv");
   ASSERT_EQ(whole.size(), 5u);
   EXPECT_EQ(whole[0], "iteration,loss_total,silhouette,keypoint_graph,arap,lr");
+  EXPECT_EQ(LossColumns(options.out + "/timing.csv")[0],
+            "iteration,seconds,data_s,network_s,bridge_s");
   const nlohmann::json run = ReadJsonFile(options.out + "/run.json");
   EXPECT_EQ(run.at("net"), "defnet");
   EXPECT_EQ(run.at("input"), 32);  // PoseNet's crops
@@ -72,6 +72,10 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   stopped.stop_after = -1;
   ASSERT_TRUE(TrainDefNet(stopped, progress));
   EXPECT_EQ(LossColumns(stopped.out + "/log.csv"), whole);
+  for (const char* file : {"defnet.pt", "checkpoint.pt", "loss.png", "posenet_poses.bin"})
+    EXPECT_EQ(ReadFileToString(stopped.out + "/" + file),
+              ReadFileToString(options.out + "/" + file))
+        << file;
   std::ostringstream again;  // started once more, a finished run returns at once
   ASSERT_TRUE(TrainDefNet(stopped, again));
   EXPECT_NE(again.str().find("is complete"), std::string::npos) << again.str();

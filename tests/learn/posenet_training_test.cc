@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text_file.h"
 #include "io/json_util.h"
 #include "io/points_json.h"
 #include "io/sequence.h"
@@ -21,11 +22,12 @@
 namespace deepcap {
 namespace {
 
+// log.csv's lines: the losses and learning rate (the seconds are in timing.csv).
 std::vector<std::string> LossColumns(const std::string& log_csv) {
   std::ifstream in(log_csv);
   std::vector<std::string> rows;
-  for (std::string line; std::getline(in, line);) rows.push_back(line.substr(0, line.rfind(',')));
-  return rows;  // without the seconds
+  for (std::string line; std::getline(in, line);) rows.push_back(line);
+  return rows;
 }
 
 TEST(PoseNetTraining, ResumedRunContinuesExactlyAndWritesItsFiles) {
@@ -45,6 +47,10 @@ TEST(PoseNetTraining, ResumedRunContinuesExactlyAndWritesItsFiles) {
   const std::vector<std::string> whole = LossColumns(options.out + "/log.csv");
   ASSERT_EQ(whole.size(), 7u);  // header + 6 iterations
   EXPECT_EQ(whole[0], "iteration,loss_total,keypoint,limit,lr");
+  const std::vector<std::string> timing = LossColumns(options.out + "/timing.csv");
+  ASSERT_EQ(timing.size(), 7u);
+  EXPECT_EQ(timing[0], "iteration,seconds");
+  EXPECT_EQ(timing[6].substr(0, 2), "5,");
   // The record holds the head's starting pose (the mean MVBL pose of the training frames).
   const nlohmann::json run = ReadJsonFile(options.out + "/run.json");
   EXPECT_EQ(run.at("initial_pose").size(), 107u);
@@ -60,6 +66,13 @@ TEST(PoseNetTraining, ResumedRunContinuesExactlyAndWritesItsFiles) {
   ASSERT_TRUE(TrainPoseNet(options, progress));
   EXPECT_NE(progress.str().find("resuming"), std::string::npos);
   EXPECT_EQ(LossColumns(options.out + "/log.csv"), whole);
+  EXPECT_EQ(LossColumns(options.out + "/timing.csv").size(), 7u);  // the resumed rows kept too
+  // Byte for byte the uninterrupted run's model and checkpoint (Adam's state saved by
+  // parameter position, not by address; the archive written from memory, not named after a
+  // temporary file).
+  for (const char* file : {"posenet.pt", "checkpoint.pt", "log.csv", "loss.png"})
+    EXPECT_EQ(ReadFileToString(options.out + "/" + file), ReadFileToString(dir + "/whole/" + file))
+        << file;
 
   // Monocular inference from the run: every frame, in eval's layout, placed by the one
   // camera's global alignment (the landmarks' centroid projects onto the detections').

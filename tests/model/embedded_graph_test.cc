@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "core/error.h"
 #include "io/assimp_character.h"
@@ -167,6 +168,23 @@ TEST(EmbeddedGraph, RejectsBadInput) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("broken: vertex 0: expected weights summing to 1"));
+  }
+}
+
+// Mutation check: a graph vertex at 1e308 (finite to the OBJ reader) or inf (via OFF) has an inf
+// distance to every template vertex, so no vertex was closest and used[-1] corrupted the heap.
+TEST(EmbeddedGraph, RefusesFarOrNonFiniteGraphVertices) {
+  for (double bad : {1e308, -1e308, std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN(), 2e7}) {
+    Mesh graph_mesh = StripGraph();
+    graph_mesh.vertices[2].y() = bad;
+    try {
+      BuildEmbeddedGraphFromGraphMesh(Strip(), graph_mesh);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("embedded graph mesh: expected vertex coordinates finite "
+                                      "and within +-1e7 mm, found vertex 2 at ("));
+    }
   }
 }
 

@@ -94,7 +94,7 @@ TEST(Overlay, RenderWritesPngFramesAndAVideo) {
 
   options.out = Dir() + "/result.mp4";
   options.side_camera = "none";
-  options.frames = "1:3";
+  options.frames = "41:43";  // by frame number: the sequence holds 40..43
   const ResultVideoSummary video = RenderResultVideo(options, progress);
   EXPECT_EQ(video.frames, 2);
   if (video.video) {

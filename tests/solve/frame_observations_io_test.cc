@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
@@ -117,6 +118,45 @@ TEST(ReadFrameObservations, AMissingKeypointFileOrPersonIsAFrameWithoutDetection
     for (const Eigen::Vector3d& d : camera) EXPECT_EQ(d, Eigen::Vector3d::Zero());
   }
   EXPECT_EQ(o.distance_fields.size(), 2u);
+}
+
+// Issue 15: degenerate frames are read, not refused, and the observations say what was wrong:
+// an empty mask (the person left camera 0's view) and a full one give that camera no silhouette
+// (an empty distance field, which the silhouette term skips, instead of the constant w + h at
+// every boundary vertex) and no contour; NaN, infinite and negative values in the OpenPose file
+// read as missing detections, named by camera and landmark.
+TEST(ReadFrameObservations, DegenerateMasksAndKeypointsAreNamedInTheWarnings) {
+  const TinySequence s = MakeTinySequence("observations_degenerate");
+  ASSERT_TRUE(cv::imwrite(sequence_layout::MaskPath(s.dir, "cam00", 3),
+                          cv::Mat(48, 64, CV_8U, cv::Scalar(0))));
+  ASSERT_TRUE(cv::imwrite(sequence_layout::MaskPath(s.dir, "cam01", 3),
+                          cv::Mat(48, 64, CV_8U, cv::Scalar(255))));
+  WriteFrame(s, 0, 3, false, true);
+  std::string flat = "[";
+  for (int k = 0; k < kBody25Count; ++k)
+    flat += std::string(k ? "," : "") + (k == 1 ? "NaN,Infinity,-0.5" : "1,2,0.9");
+  std::ofstream(sequence_layout::KeypointsPath(s.dir, "cam01", 3))
+      << R"({"version":1.3,"people":[{"pose_keypoints_2d":)" << flat << "]}]}";
+  const Sequence sequence = Sequence::Open(s.dir);
+  ObservationRequest request;
+  request.silhouettes = request.contours = true;
+  std::vector<cv::Mat> masks;
+  const FrameObservations o = ReadFrameObservations(sequence, 3, TestLandmarks(), request, &masks);
+  EXPECT_EQ(o.warnings,
+            (std::vector<std::string>{"empty_mask:cam00", "invalid_keypoint:cam01/landmark 0",
+                                      "full_mask:cam01"}));
+  ASSERT_EQ(o.distance_fields.size(), 2u);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_EQ(o.distance_fields[c].width(), 0) << c;  // no silhouette in this camera
+    EXPECT_TRUE(o.contours[c].empty()) << c;
+    EXPECT_EQ(masks[c].cols, 64) << c;  // the masks themselves are as read
+  }
+  EXPECT_EQ(o.keypoints[0][0], TestPerson(0, 3).keypoints[1]);
+  EXPECT_EQ(o.keypoints[1][0], Eigen::Vector3d::Zero());
+  // A frame without anything degenerate has no warnings.
+  WriteFrame(s, 0, 4, true, true);
+  WriteFrame(s, 1, 4, true, true);
+  EXPECT_TRUE(ReadFrameObservations(sequence, 4, TestLandmarks(), request).warnings.empty());
 }
 
 TEST(ReadFrameObservations, AMissingMaskIsAnErrorNamingTheFile) {

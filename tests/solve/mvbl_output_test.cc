@@ -51,9 +51,13 @@ TEST(MvblOutput, AddFrameFillsEveryOutput) {
   EXPECT_EQ(entry["translation_mm"], nlohmann::json({7.0, 2.0, 3.0}));
   EXPECT_EQ(entry["cost_after"]["keypoint"], 3.5);
   EXPECT_TRUE(entry["cost_before"].is_object());
-  for (const char* key : {"pose_iterations", "deformation_iterations", "pose_seconds",
-                          "deformation_seconds", "refinement_iterations", "refinement_seconds"})
+  for (const char* key : {"pose_iterations", "deformation_iterations", "refinement_iterations"})
     EXPECT_TRUE(entry.contains(key)) << key;
+  // The times apart (timings.json), so report.json is the same bytes in every run.
+  for (const char* key : {"pose_seconds", "deformation_seconds", "refinement_seconds"}) {
+    EXPECT_FALSE(entry.contains(key)) << key;
+    EXPECT_TRUE(o.timings["frames"]["7"].contains(key)) << key;
+  }
   // Without a graph there is no deformation.
   EXPECT_TRUE(ShardOutputs({7}, 0).deformation.frames.empty());
 }
@@ -77,11 +81,13 @@ TEST(MvblOutput, MergeJoinsShardsInOrder) {
   EXPECT_EQ(merged.landmarks, ReadFramePoints(dir + "/whole/landmarks3d.json"));
   EXPECT_EQ(merged.landmarks.size(), 5u);
   EXPECT_EQ(merged.report, whole.report);  // "frames" only: the merge adds no note
+  EXPECT_EQ(merged.timings, whole.timings);
 
   // Written, the merge is byte for byte what one run over all frames writes (but for the order
   // of a frame's landmarks).
   WriteMvblOutputs(dir + "/m", merged);
-  for (const char* file : {"motion.motion", "deformation.json", "meshes.meshes", "report.json"})
+  for (const char* file :
+       {"motion.motion", "deformation.json", "meshes.meshes", "report.json", "timings.json"})
     EXPECT_EQ(ReadFileToString(dir + "/m/" + file), ReadFileToString(dir + "/whole/" + file))
         << file;
 }

@@ -3,6 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -111,6 +116,48 @@ TEST(MvblProgress, ATornLastLineIsDroppedAndTheFileRewritten) {
   }
   EXPECT_EQ(ReadMvblProgress(path, header).size(), 1u);
   EXPECT_EQ(ReadAll(path), complete);
+}
+
+TEST(MvblProgress, ACutHeaderIsNoProgress) {
+  const std::string path = MvblProgressPath(testing::TempDir("mvbl_progress_cut_header"));
+  const nlohmann::json header = MvblProgressHeader(TestRequest());
+  std::ofstream(path) << header.dump().substr(0, 20);
+  EXPECT_TRUE(ReadMvblProgress(path, header).empty());
+}
+
+// A full disk (RLIMIT_FSIZE in a forked child, SIGXFSZ ignored: writes past the limit fail with
+// EFBIG): Write throws naming the file, and what was written whole is read back.
+TEST(MvblProgress, AFullDiskIsAnErrorAndTheWholeLinesStay) {
+  const std::string path = MvblProgressPath(testing::TempDir("mvbl_progress_full"));
+  const nlohmann::json header = MvblProgressHeader(TestRequest());
+  {
+    MvblProgressWriter writer(path, header, false);
+    writer.Write(TestFrame(10));
+  }
+  const rlim_t limit = std::filesystem::file_size(path) + 40;  // the next line does not fit
+  const pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    const rlimit r = {limit, limit};
+    setrlimit(RLIMIT_FSIZE, &r);
+    try {
+      MvblProgressWriter writer(path, header, true);
+      writer.Write(TestFrame(20));
+    } catch (const Error& e) {
+      _exit(std::string(e.what()) == path + ": cannot write the progress file (File too large)"
+                ? 0
+                : 2);
+    }
+    _exit(1);
+  }
+  int status = -1;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(std::filesystem::file_size(path), limit);  // a torn line
+  const std::vector<MvblProgressFrame> read = ReadMvblProgress(path, header);
+  ASSERT_EQ(read.size(), 1u);
+  ExpectSame(read[0], TestFrame(10));
 }
 
 TEST(MvblProgress, AnotherRequestsProgressIsRefused) {

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <limits>
 
 #include "eval/surface_metrics.h"
 #include "io/character_io.h"
@@ -160,6 +164,186 @@ TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
     // Measured: 4.9 -> 4.2 and 4.6 -> 3.8 mm, 98.4 -> 99.3 and 99.3 -> 99.4 %.
     EXPECT_LT(error_refined, 0.95 * error_stages) << "frame " << frame;
     EXPECT_GT(iou_refined, iou_stages + 0.05) << "frame " << frame;
+    previous = std::make_unique<MvblFrameResult>(result);
+  }
+}
+
+// Issue 15: degenerate footage. The pose stage alone (no graph) keeps these tests fast.
+struct DegenerateScene {
+  SmallDdcScene scene;
+  MvblOptions options;
+};
+
+DegenerateScene PoseStageScene(const std::string& name, int cameras) {
+  DegenerateScene d{LoadScene(testing::SynthesizeSmallDdcSequence(testing::TempDir(name), cameras)),
+                    MvblOptions()};
+  d.options.deformation_stage = false;
+  return d;
+}
+
+bool AllFinite(const MvblFrameResult& r) {
+  bool finite = r.dofs.allFinite() && r.translation.allFinite();
+  for (double v : r.node_euler) finite &= std::isfinite(v);
+  for (double v : r.node_translation) finite &= std::isfinite(v);
+  return finite;
+}
+
+bool Has(const std::vector<std::string>& warnings, const std::string& warning) {
+  return std::find(warnings.begin(), warnings.end(), warning) != warnings.end();
+}
+
+// A frame without detections keeps its start, marked: the initial pose at the first frame, the
+// previous solution later. The frame after an initial pose starts as a first frame (global
+// alignment, restarts) and is fitted as well as it would be on its own.
+TEST(MvblDegenerate, AFrameWithoutDetectionsKeepsItsStartAndIsMarked) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const DegenerateScene d = PoseStageScene("mvbl_no_detections", 3);
+  const SmallDdcScene& scene = d.scene;
+  MvblSolver solver(scene.character, nullptr, scene.sequence.rig(), d.options);
+  FrameObservations empty = ReadObservations(scene, 40);
+  for (auto& camera : empty.keypoints)
+    for (Eigen::Vector3d& k : camera) k.setZero();
+  const MvblFrameResult initial = solver.SolveFrame(empty, nullptr);
+  EXPECT_EQ(initial.status, kMvblInitial);
+  EXPECT_EQ(initial.warnings, (std::vector<std::string>{"no_detections"}));
+  EXPECT_EQ(initial.dofs, scene.character.rest_dofs);
+  EXPECT_EQ(initial.translation, Eigen::Vector3d::Zero());
+
+  const MvblFrameResult fitted = solver.SolveFrame(ReadObservations(scene, 41), &initial);
+  EXPECT_EQ(fitted.status, kMvblFitted);
+  EXPECT_TRUE(fitted.warnings.empty());
+  EXPECT_LT(MeanLandmarkError(scene, solver.Landmarks(fitted), 41), 15.0);
+
+  empty.frame = 42;
+  const MvblFrameResult held = solver.SolveFrame(empty, &fitted);
+  EXPECT_EQ(held.status, kMvblHeld);
+  EXPECT_EQ(held.dofs, fitted.dofs);
+  EXPECT_EQ(held.translation, fitted.translation);
+  EXPECT_TRUE(Has(held.warnings, "no_detections"));
+}
+
+// NaN, infinite and negative values among the detections (as a reader other than ours may hand
+// them over) count as missing, are named, and leave a finite fit as good as without them.
+TEST(MvblDegenerate, NonFiniteAndNegativeDetectionsAreLeftOutAndNamed) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const DegenerateScene d = PoseStageScene("mvbl_nan_detections", 3);
+  const SmallDdcScene& scene = d.scene;
+  MvblSolver solver(scene.character, nullptr, scene.sequence.rig(), d.options);
+  FrameObservations observations = ReadObservations(scene, 40);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  observations.keypoints[0][3] = Eigen::Vector3d(nan, 100, 0.9);
+  observations.keypoints[1][5] = Eigen::Vector3d(100, 100, nan);
+  observations.keypoints[1][6] = Eigen::Vector3d(inf, 100, 0.9);
+  observations.keypoints[2][7] = Eigen::Vector3d(100, 100, -0.9);
+  const MvblFrameResult result = solver.SolveFrame(observations, nullptr);
+  EXPECT_EQ(result.status, kMvblFitted);
+  EXPECT_TRUE(AllFinite(result));
+  EXPECT_EQ(result.warnings,
+            (std::vector<std::string>{
+                "invalid_keypoint:cam00/landmark 3", "invalid_keypoint:cam01/landmark 5",
+                "invalid_keypoint:cam01/landmark 6", "invalid_keypoint:cam02/landmark 7"}));
+  for (const auto& [term, cost] : result.cost_after) EXPECT_TRUE(std::isfinite(cost)) << term;
+  EXPECT_LT(MeanLandmarkError(scene, solver.Landmarks(result), 40), 15.0);
+}
+
+// A camera among the person (cam00 moved to the pelvis, as a camera close to a moving person can
+// be): the landmarks behind it cannot be detected there, so detections of them are spurious, and
+// the keypoint functor cannot evaluate them (the fit ended with "frame energy: the keypoint term
+// failed"). They are left out and named; cam00's true detections and the other cameras fit.
+TEST(MvblDegenerate, ALandmarkBehindACameraIsLeftOutAndNamed) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const DegenerateScene d = PoseStageScene("mvbl_behind_camera", 4);
+  const SmallDdcScene& scene = d.scene;
+  const LandmarkSet& set = scene.character.landmarks;
+  std::vector<Eigen::Vector3d> truth(set.Size());
+  Eigen::Vector3d pelvis = Eigen::Vector3d::Zero();
+  for (int m = 0; m < set.Size(); ++m) {
+    for (const auto& [name, p] : scene.truth.at(40))
+      if (name == set.landmarks[m].name) truth[m] = p;
+    pelvis += truth[m] / set.Size();
+  }
+  Rig rig = scene.sequence.rig();
+  Camera& inside = rig.cameras[0];
+  inside.cam_from_world.translation = -(inside.cam_from_world.rotation * pelvis);
+  FrameObservations observations = ReadObservations(scene, 40);
+  std::vector<std::string> expected;
+  for (int m = 0; m < set.Size(); ++m) {
+    Eigen::Vector3d& k = observations.keypoints[0][m];
+    k.setZero();
+    if (inside.Depth(truth[m]) <= 0) {
+      if (expected.size() < 2) {  // two spurious detections, near the image centre
+        k = Eigen::Vector3d(inside.cx + 50.0 * expected.size(), inside.cy, 0.9);
+        expected.push_back("behind_camera:cam00/landmark " + std::to_string(m));
+      }
+    } else if (inside.Depth(truth[m]) > 100) {  // a true one, when it is in the image
+      const Eigen::Vector2d p = inside.Project(truth[m]);
+      if (p.x() >= 0 && p.y() >= 0 && p.x() < inside.width && p.y() < inside.height)
+        k = Eigen::Vector3d(p.x(), p.y(), 0.9);
+    }
+  }
+  ASSERT_EQ(expected.size(), 2u);
+  MvblSolver solver(scene.character, nullptr, rig, d.options);
+  const MvblFrameResult result = solver.SolveFrame(observations, nullptr);
+  EXPECT_EQ(result.status, kMvblFitted);
+  EXPECT_TRUE(AllFinite(result));
+  EXPECT_EQ(result.warnings, expected);
+  EXPECT_LT(MeanLandmarkError(scene, solver.Landmarks(result), 40), 15.0);
+}
+
+// An empty mask (the person left cam02's view, or its segmentation failed) leaves that camera out
+// of the silhouettes (solve/frame_observations_io.h): the other cameras' silhouettes are fitted
+// as well as with every mask. As a silhouette, an empty mask is a constant (w + h) px at every
+// boundary vertex: a cost of millions that pulls nowhere.
+TEST(MvblDegenerate, AnEmptyMaskLeavesThatCameraOutOfTheSilhouettes) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const SmallDdcScene scene =
+      LoadScene(testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl_empty_mask"), 3));
+  const std::string mask = scene.sequence.MaskPath(2, 40);
+  const FrameObservations full = ReadObservations(scene, 40);
+  ASSERT_TRUE(
+      cv::imwrite(mask, cv::Mat(scene.sequence.rig().cameras[2].height,
+                                scene.sequence.rig().cameras[2].width, CV_8U, cv::Scalar(0))));
+  const FrameObservations empty = ReadObservations(scene, 40);
+  EXPECT_EQ(empty.warnings, (std::vector<std::string>{"empty_mask:cam02"}));
+  std::map<const FrameObservations*, double> iou;
+  for (const FrameObservations* o : {&full, &empty}) {
+    MvblSolver solver(scene.character, &scene.graph, scene.sequence.rig(), MvblOptions());
+    const MvblFrameResult r = solver.SolveFrame(*o, nullptr);
+    EXPECT_EQ(r.status, kMvblFitted);
+    EXPECT_EQ(r.warnings, o->warnings);
+    // Measured: 720 and 523 px^2; the constant field gave 1.6e9 and 2 iterations.
+    EXPECT_LT(r.cost_after.at("silhouette"), 1e5);
+    // IoU with the first two cameras' masks (the third's is gone).
+    Rasterizer rasterizer;
+    std::vector<Eigen::Vector2d> projected;
+    cv::Mat coverage;
+    const std::vector<Eigen::Vector3d> vertices = solver.Surface(r);
+    for (int c = 0; c < 2; ++c) {
+      const Camera& camera = scene.sequence.rig().cameras[c];
+      ProjectPoints(camera, vertices, &projected);
+      rasterizer.RenderCoverage(camera, scene.character.mesh.faces, projected, &coverage);
+      iou[o] += MaskIoU(coverage, scene.sequence.ReadMask(c, 40)) / 2;
+    }
+  }
+  // Measured: 98.17 % with every mask, 98.03 % without cam02's (97.66 % with the constant).
+  EXPECT_GT(iou[&empty], iou[&full] - 0.3);
+}
+
+// One camera: the fit goes on, marked (depth comes from the skeleton's size alone).
+TEST(MvblDegenerate, OneCameraIsFittedAndMarked) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const DegenerateScene d = PoseStageScene("mvbl_one_camera", 1);
+  const SmallDdcScene& scene = d.scene;
+  MvblSolver solver(scene.character, nullptr, scene.sequence.rig(), d.options);
+  std::unique_ptr<MvblFrameResult> previous;
+  for (int frame : {40, 41}) {
+    const MvblFrameResult result =
+        solver.SolveFrame(ReadObservations(scene, frame), previous.get());
+    EXPECT_EQ(result.status, kMvblFitted);
+    EXPECT_EQ(result.warnings, (std::vector<std::string>{"one_camera"}));
+    EXPECT_TRUE(AllFinite(result));
+    EXPECT_LT(MeanLandmarkError(scene, solver.Landmarks(result), frame), 150.0) << frame;
     previous = std::make_unique<MvblFrameResult>(result);
   }
 }
