@@ -45,7 +45,8 @@ for t in "${targets[@]}"; do
   for f in $(extra_seeds "$t"); do [ -f "$f" ] && cp -n "$f" "$corpus/" 2> /dev/null || true; done
   log=build-fuzz/findings/$t.log
   set +e
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions=$PWD/tests/sanitizer/lsan_suppressions.txt:print_suppressions=0 \
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "build-fuzz/bin/${t}_fuzzer" "$corpus" -max_total_time="$seconds" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} -timeout=1 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -seed="${FUZZ_SEED:-0}" \
     -artifact_prefix="build-fuzz/findings/${t}-" > "$log" 2>&1

@@ -34,6 +34,7 @@ else
       layers=(core model io layers render losses synth solve eval)
       export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1
       export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+      export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizer/lsan_suppressions.txt:print_suppressions=0
       ;;
     thread)
       scripts/setup.sh --packages
