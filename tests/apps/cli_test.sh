@@ -6,13 +6,8 @@ set -u
 bin=$1 shared=$2 models=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-failures=0 passed=0 skipped=0
-
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check_lib.sh"
+skipped=0
 fails_with() {  # fails_with PATTERN CMD...: non-zero exit and a single stderr line matching PATTERN
   local pattern=$1
   shift

@@ -22,12 +22,7 @@ selected() { [[ $commands == *" $1 "* ]]; }
 here=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-failures=0 passed=0
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check_lib.sh"
 now_ms() { echo $(($(date +%s%N) / 1000000)); }
 RANDOM=$seed  # bash's generator, seeded: the same kill points every run
 

@@ -14,12 +14,7 @@ bin=$1 shared=$2 models=$3
 here=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d)
 trap 'chmod -R u+w "$tmp" 2> /dev/null; rm -rf "$tmp"' EXIT
-failures=0 passed=0
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check_lib.sh"
 # one_line_error PATTERN CMD...: non-zero exit, one stderr line, matching PATTERN.
 one_line_error() {
   local pattern=$1

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "io/one_camera_intri.h"
 #include "test_data.h"
 
 namespace deepcap {
@@ -57,23 +58,7 @@ std::string Write(const std::string& path, const std::string& text) {
   return path;
 }
 
-constexpr char kIntri[] = R"(%YAML:1.0
----
-names:
-  - "01"
-K_01: !!opencv-matrix
-  rows: 3
-  cols: 3
-  dt: d
-  data: [1000., 0., 640., 0., 1001., 360., 0., 0., 1.]
-dist_01: !!opencv-matrix
-  rows: 1
-  cols: 5
-  dt: d
-  data: [-0.1, 0.02, 0.001, 0.0, 0.0]
-H_01: 720
-W_01: 1280
-)";
+constexpr const char* kIntri = testing::kOneCameraIntri;
 
 constexpr char kExtri[] = R"(%YAML:1.0
 ---

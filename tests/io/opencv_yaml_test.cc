@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/text_file.h"
+#include "io/one_camera_intri.h"
 #include "io/opencv_cameras.h"
 #include "test_data.h"
 
@@ -251,23 +252,7 @@ std::string Replaced(std::string text, const std::string& from, const std::strin
   return text.replace(at, from.size(), to);
 }
 
-constexpr char kIntri[] = R"(%YAML:1.0
----
-names:
-  - "01"
-K_01: !!opencv-matrix
-  rows: 3
-  cols: 3
-  dt: d
-  data: [1000., 0., 640., 0., 1001., 360., 0., 0., 1.]
-dist_01: !!opencv-matrix
-  rows: 1
-  cols: 5
-  dt: d
-  data: [-0.1, 0.02, 0.001, 0.0, 0.0]
-H_01: 720
-W_01: 1280
-)";
+constexpr const char* kIntri = testing::kOneCameraIntri;
 
 constexpr char kExtri[] = R"(%YAML:1.0
 ---
