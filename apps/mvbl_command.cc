@@ -14,6 +14,7 @@
 #include "apps/commands.h"
 #include "core/atomic_file.h"
 #include "core/frame_selection.h"
+#include "core/heap_reuse.h"
 #include "core/string_list.h"
 #include "io/graph_io.h"
 #include "io/sequence.h"
@@ -45,6 +46,10 @@ DEFINE_double(refine_keypoint_weight, deepcap::MvblOptions().refinement_keypoint
               "L_kp weight in the joint refinement");
 DEFINE_int32(deformation_iterations, deepcap::MvblOptions().deformation_iterations,
              "deformation stage: solver iterations per frame");
+DEFINE_string(deformation_solver, "cg",
+              "deformation stage: cg or cholesky (our Levenberg-Marquardt on 6 x 6 node blocks, "
+              "its steps by preconditioned conjugate gradients or CHOLMOD) or ceres (Ceres' "
+              "SPARSE_NORMAL_CHOLESKY: the same iteration, 5 times slower)");
 DEFINE_bool(log_solver, false, "print Ceres' progress and reports of the sparse stages to stderr");
 DECLARE_string(dataset);
 DECLARE_string(cameras);
@@ -56,6 +61,7 @@ DECLARE_string(out);
 namespace deepcap {
 
 int RunMvbl() {
+  KeepFreedHeapForReuse();  // each frame's masks and fields are tens of MB freed and taken again
   UseOneOpenMpThreadUnlessSet();
   if (FLAGS_dataset.empty()) throw Error("--dataset: expected a sequence folder");
   if (FLAGS_out.empty()) throw Error("--out: expected an output folder");
@@ -80,6 +86,16 @@ int RunMvbl() {
   options.weights.arap = FLAGS_arap_weight;
   options.weights.keypoint_graph = FLAGS_keypoint_graph_weight;
   options.log_solver = FLAGS_log_solver;
+  if (FLAGS_deformation_solver == "cg") {
+    options.deformation_solver = MvblDeformationSolver::kConjugateGradients;
+  } else if (FLAGS_deformation_solver == "cholesky") {
+    options.deformation_solver = MvblDeformationSolver::kCholesky;
+  } else if (FLAGS_deformation_solver == "ceres") {
+    options.deformation_solver = MvblDeformationSolver::kCeres;
+  } else {
+    throw Error("--deformation_solver: expected cg, cholesky or ceres, found '" +
+                FLAGS_deformation_solver + "'");
+  }
   if (!options.pose_stage && !options.deformation_stage)
     throw Error("--stages: expected pose, deform or pose,deform, found '" + FLAGS_stages + "'");
   // The graph: --graph, else the sequence's own (sequence.json "graph"), else one built from the

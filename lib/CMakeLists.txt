@@ -24,7 +24,7 @@ deepcap_layer(layers DEPS deepcap_io Ceres::ceres)
 deepcap_layer(render DEPS deepcap_layers opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 deepcap_layer(losses DEPS deepcap_render Ceres::ceres)
 deepcap_layer(synth DEPS deepcap_render)
-deepcap_layer(solve DEPS deepcap_losses)
+deepcap_layer(solve DEPS deepcap_losses SuiteSparse::CHOLMOD)
 deepcap_layer(eval DEPS deepcap_render)
 deepcap_layer(learn DEPS deepcap_solve opencv_imgcodecs ${TORCH_LIBRARIES})
 # Lets readers find the project's own data (default landmark files) from any working directory.

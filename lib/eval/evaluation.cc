@@ -49,12 +49,16 @@ const NamedPoints& FrameOf(const FramePoints& points, int frame, const std::stri
 // Predicted surfaces: a Skeletool meshes file or one mesh file per frame.
 class PredictedSurfaces {
  public:
-  PredictedSurfaces(const std::string& dir, const Sequence& sequence) : dir_(dir) {
-    meshes_path_ = (fs::path(dir) / "meshes.meshes").string();
+  static std::string MeshesPath(const std::string& dir) {
+    return (fs::path(dir) / "meshes.meshes").string();
+  }
+  // `character` (the sequence's) is needed when `dir` holds meshes.meshes.
+  PredictedSurfaces(const std::string& dir, const Character* character) : dir_(dir) {
+    meshes_path_ = MeshesPath(dir);
     if (fs::exists(meshes_path_)) {
-      const Character character = LoadCharacter(sequence.CharacterPath());
-      faces_ = character.mesh.faces;
-      meshes_ = ReadSkeletoolMeshes(meshes_path_, character.mesh.NumVertices());
+      if (character == nullptr) throw Error(meshes_path_ + ": expected the sequence's character");
+      faces_ = character->mesh.faces;
+      meshes_ = ReadSkeletoolMeshes(meshes_path_, character->mesh.NumVertices());
       available_ = true;
     } else {
       available_ = HasMeshFiles(dir);
@@ -111,26 +115,51 @@ class PredictedSurfaces {
   MeshSequence meshes_;
 };
 
-// The acceleration error over every sequence frame with a predicted mesh.
-AccelerationSummary EvaluateJitter(const Sequence& sequence, PredictedSurfaces* surfaces) {
-  const std::vector<int>& all = sequence.info().frames;
-  int step = INT_MAX;
-  for (size_t i = 1; i < all.size(); ++i) step = std::min(step, all[i] - all[i - 1]);
+// Every sequence frame with a predicted and a true mesh, in the sequence's frame order.
+struct MeshPairs {
+  std::vector<int> ids;
+  std::vector<std::vector<Eigen::Vector3d>> predicted, truth;
+};
+
+MeshPairs PairMeshes(const Sequence& sequence, PredictedSurfaces* surfaces) {
   const MeshSequence truth = sequence.ReadGroundTruthMeshes();
   std::map<int, size_t> truth_index;
   for (size_t i = 0; i < truth.frame_ids.size(); ++i) truth_index[truth.frame_ids[i]] = i;
-  std::vector<int> ids;
-  std::vector<std::vector<Eigen::Vector3d>> predicted, ground_truth;
+  MeshPairs pairs;
   std::vector<Eigen::Vector3i> faces;
-  for (int frame : all) {
+  for (int frame : sequence.info().frames) {
     const auto t = truth_index.find(frame);
     if (t == truth_index.end() || !surfaces->Has(frame)) continue;
-    ids.push_back(frame);
-    predicted.emplace_back();
-    surfaces->Get(frame, &faces, &predicted.back());
-    ground_truth.push_back(truth.frames[t->second]);
+    pairs.ids.push_back(frame);
+    pairs.predicted.emplace_back();
+    surfaces->Get(frame, &faces, &pairs.predicted.back());
+    pairs.truth.push_back(truth.frames[t->second]);
   }
-  return EvaluateAcceleration(ids, predicted, ground_truth, step == INT_MAX ? 1 : step);
+  return pairs;
+}
+
+// The acceleration error over every sequence frame with a predicted mesh.
+AccelerationSummary EvaluateJitter(const Sequence& sequence, const MeshPairs& pairs) {
+  const std::vector<int>& all = sequence.info().frames;
+  int step = INT_MAX;
+  for (size_t i = 1; i < all.size(); ++i) step = std::min(step, all[i] - all[i - 1]);
+  return EvaluateAcceleration(pairs.ids, pairs.predicted, pairs.truth, step == INT_MAX ? 1 : step);
+}
+
+// The per-vertex error over the same frames; absent without frames or when a predicted mesh is
+// not in the truth's vertex count (so not in the character's vertex order). The hand figures
+// need the character to match the truth too.
+std::optional<VertexErrorSummary> EvaluateVertexError(const MeshPairs& pairs,
+                                                      const Character* character) {
+  if (pairs.ids.empty()) return std::nullopt;
+  for (size_t i = 0; i < pairs.ids.size(); ++i) {
+    if (pairs.predicted[i].size() != pairs.truth[i].size()) return std::nullopt;
+  }
+  std::vector<int> hands;
+  if (character != nullptr &&
+      static_cast<size_t>(character->mesh.NumVertices()) == pairs.truth[0].size())
+    hands = HandVertices(*character);
+  return SummariseVertexErrors(pairs.predicted, pairs.truth, hands);
 }
 
 nlohmann::json NumberOrNull(double v) {
@@ -183,7 +212,12 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options) {
   report.pose_summary = SummarizePose(report.pose);
 
   if (options.surface_every > 0) {
-    PredictedSurfaces surfaces(options.prediction, sequence);
+    const std::string character_path = sequence.CharacterPath();
+    // The character gives meshes.meshes its vertex count and faces, and the hand vertices.
+    std::optional<Character> character;
+    if (fs::exists(PredictedSurfaces::MeshesPath(options.prediction)))
+      character = LoadCharacter(character_path);
+    PredictedSurfaces surfaces(options.prediction, character ? &*character : nullptr);
     if (surfaces.available()) {
       SurfaceEvaluator evaluator;
       std::vector<Eigen::Vector3i> faces;
@@ -201,8 +235,13 @@ EvaluationReport RunEvaluation(const EvaluationOptions& options) {
                                                     vertices, translation, masks));
       }
       report.surface_summary = SummarizeSurface(report.surface);
-      if (fs::exists(sequence.GroundTruthMeshesPath()))
-        report.acceleration = EvaluateJitter(sequence, &surfaces);
+      if (fs::exists(sequence.GroundTruthMeshesPath())) {
+        if (!character && !character_path.empty() && fs::exists(character_path))
+          character = LoadCharacter(character_path);
+        const MeshPairs pairs = PairMeshes(sequence, &surfaces);
+        report.acceleration = EvaluateJitter(sequence, pairs);
+        report.vertex_error = EvaluateVertexError(pairs, character ? &*character : nullptr);
+      }
     }
   }
   return report;
@@ -221,6 +260,10 @@ std::string DescribeFrameCoverage(const EvaluationReport& report, const Evaluati
   } else {
     line += " and " + std::to_string(surface) + " for the surface (every " +
             std::to_string(options.surface_every) + ")";
+  }
+  if (report.vertex_error) {
+    line += "; the vertex error over " + std::to_string(report.vertex_error->frames) +
+            " (every frame with predicted and true meshes)";
   }
   const bool few_pose = options.pose_every > 1 && pose < 10 && pose < num_frames;
   const bool few_surface =
@@ -256,6 +299,21 @@ nlohmann::json ReportToJson(const EvaluationReport& report) {
   j["accel_mm"] = NumberOrNull(a.predicted_mm);
   j["accel_gt_mm"] = NumberOrNull(a.ground_truth_mm);
   j["frames_accel"] = a.frames;
+  if (report.vertex_error) {
+    const VertexErrorSummary& v = *report.vertex_error;
+    j["vertex_mean_mm"] = NumberOrNull(v.mean_mm);
+    j["vertex_median_mm"] = NumberOrNull(v.median_mm);
+    j["vertex_p95_mm"] = NumberOrNull(v.p95_mm);
+    j["vertex_max_mm"] = NumberOrNull(v.max_mm);
+    j["hand_vertex_mean_mm"] = NumberOrNull(v.hand_mean_mm);
+    j["hand_vertex_p95_mm"] = NumberOrNull(v.hand_p95_mm);
+    j["frames_vertex"] = v.frames;
+  } else {
+    for (const char* key : {"vertex_mean_mm", "vertex_median_mm", "vertex_p95_mm", "vertex_max_mm",
+                            "hand_vertex_mean_mm", "hand_vertex_p95_mm"})
+      j[key] = nullptr;
+    j["frames_vertex"] = 0;
+  }
   return j;
 }
 
@@ -265,9 +323,9 @@ std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
   for (const std::string& l : labels) label_width = std::max(label_width, l.size());
   std::ostringstream out;
   char header[256];
-  std::snprintf(header, sizeof(header), "%-*s %8s %8s %8s %12s %8s %8s %8s %10s\n",
+  std::snprintf(header, sizeof(header), "%-*s %8s %8s %8s %12s %8s %8s %8s %10s %8s %8s\n",
                 static_cast<int>(label_width), "Method", "GLE(mm)", "3DPCK", "AUC", "MPJPE-PA(mm)",
-                "AMVIoU", "RVIoU", "SVIoU", "Accel(mm)");
+                "AMVIoU", "RVIoU", "SVIoU", "Accel(mm)", "V50(mm)", "V95(mm)");
   out << header;
   for (size_t i = 0; i < reports.size(); ++i) {
     const EvaluationReport& r = reports[i];
@@ -279,13 +337,17 @@ std::string FormatReportTable(const std::vector<EvaluationReport>& reports,
     out << label << ' ' << Cell(r.pose_summary.gle_mm, 8) << ' ' << Cell(r.pose_summary.pck, 8)
         << ' ' << Cell(r.pose_summary.auc, 8) << ' ' << Cell(r.pose_summary.mpjpe_pa_mm, 12) << ' '
         << Cell(s.amv_iou, 8) << ' ' << Cell(s.rv_iou, 8) << ' ' << Cell(s.sv_iou, 8) << ' '
-        << Cell(r.acceleration ? r.acceleration->error_mm : nan, 10) << '\n';
+        << Cell(r.acceleration ? r.acceleration->error_mm : nan, 10) << ' '
+        << Cell(r.vertex_error ? r.vertex_error->median_mm : nan, 8) << ' '
+        << Cell(r.vertex_error ? r.vertex_error->p95_mm : nan, 8) << '\n';
   }
   if (!reports.empty()) {
     out << "(" << NumJoints(reports[0].joints) << " joints, " << reports[0].pose_summary.frames
         << " pose frames, " << (reports[0].surface_summary ? reports[0].surface_summary->frames : 0)
         << " surface frames, input camera " << reports[0].input_camera
-        << "; Accel: mean vertex acceleration error, mm/frame^2)\n";
+        << "; Accel: mean vertex acceleration error, mm/frame^2; V50, V95: median and p95 vertex "
+           "error against the true meshes, no alignment, over "
+        << (reports[0].vertex_error ? reports[0].vertex_error->frames : 0) << " frames)\n";
   }
   return out.str();
 }

@@ -145,30 +145,67 @@ std::string FrameEnergy::FailureMessage(int term, const char* cause) const {
   return where + ": the " + terms_[term]->name() + " term cannot be evaluated: " + cause;
 }
 
+// Sums rho' J^T r into a gradient laid out over `groups` (TryEvaluate).
+class FrameEnergy::GradientSink final : public BlockVisitor {
+ public:
+  GradientSink(const FrameEnergy& energy, const int* offsets, Eigen::VectorXd* gradient)
+      : energy_(energy), offsets_(offsets), gradient_(gradient) {}
+
+  void Visit(const BlockJacobian& b) override {
+    if (b.squared == 0.0) return;
+    // d/dx 1/2 rho(|r|^2) = rho' J^T r (J row-major, rows x size per parameter block).
+    const Block& block = energy_.blocks_[b.block];
+    const std::vector<int32_t>& sizes = block.cost->parameter_block_sizes();
+    const Eigen::Map<const Eigen::VectorXd> r(b.residuals, b.rows);
+    for (size_t p = 0; p < sizes.size(); ++p) {
+      if (!b.jacobians[p]) continue;
+      const int offset = offsets_[__builtin_ctz(block.groups[p])] + block.indices[p];
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+          j(b.jacobians[p], b.rows, sizes[p]);
+      gradient_->segment(offset, sizes[p]).noalias() += b.rho[1] * (j.transpose() * r);
+    }
+  }
+
+ private:
+  const FrameEnergy& energy_;
+  const int* offsets_;
+  Eigen::VectorXd* gradient_;
+};
+
 bool FrameEnergy::TryEvaluate(unsigned groups, double* cost, Eigen::VectorXd* gradient,
                               std::string* error) {
+  if (!gradient) return TryEvaluateBlocks(0, true, cost, nullptr, error);
   const FrameParameters& parameters = state_->parameters();
   int offsets[4] = {-1, -1, -1, -1};  // by group bit index
-  if (gradient) {
-    const int size = parameters.GroupsSize(groups);
-    if (gradient->size() != size) gradient->resize(size);
-    gradient->setZero();
-    for (int g = 0; g < 4; ++g)
-      offsets[g] = parameters.GroupOffset(groups, static_cast<ParameterGroup>(1u << g));
-  }
-  state_->PrepareForEvaluation(gradient != nullptr, true);
+  const int size = parameters.GroupsSize(groups);
+  if (gradient->size() != size) gradient->resize(size);
+  gradient->setZero();
+  for (int g = 0; g < 4; ++g)
+    offsets[g] = parameters.GroupOffset(groups, static_cast<ParameterGroup>(1u << g));
+  GradientSink sink(*this, offsets, gradient);
+  return TryEvaluateBlocks(groups, true, cost, &sink, error);
+}
+
+bool FrameEnergy::TryEvaluateBlocks(unsigned groups, bool new_point, double* cost,
+                                    BlockVisitor* visitor, std::string* error) {
+  const bool jacobians = visitor != nullptr && groups != 0;
+  state_->PrepareForEvaluation(jacobians, new_point);
   std::fill(term_costs_.begin(), term_costs_.end(), 0.0);
-  for (const Block& block : blocks_) {
+  BlockJacobian visited;
+  visited.residuals = residuals_.data();
+  visited.jacobians = jacobian_blocks_.data();
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const Block& block = blocks_[b];
     const std::vector<int32_t>& sizes = block.cost->parameter_block_sizes();
     const int rows = block.cost->num_residuals();
     const int num_blocks = static_cast<int>(sizes.size());
     bool any_jacobian = false;
-    if (gradient) {
+    if (jacobians) {
       double* next = jacobians_.data();
       for (int p = 0; p < num_blocks; ++p) {
-        const int offset = offsets[__builtin_ctz(block.groups[p])];
-        jacobian_blocks_[p] = offset >= 0 ? next : nullptr;
-        if (offset >= 0) {
+        const bool wanted = (groups & block.groups[p]) != 0;
+        jacobian_blocks_[p] = wanted ? next : nullptr;
+        if (wanted) {
           next += rows * sizes[p];
           any_jacobian = true;
         }
@@ -193,16 +230,12 @@ bool FrameEnergy::TryEvaluate(unsigned groups, double* cost, Eigen::VectorXd* gr
       return false;
     }
     term_costs_[block.term] += 0.5 * rho[0];
-    if (!any_jacobian || squared == 0.0) continue;
-    // d/dx 1/2 rho(|r|^2) = rho' J^T r (J row-major, rows x size per parameter block).
-    const Eigen::Map<const Eigen::VectorXd> r(residuals, rows);
-    for (int p = 0; p < num_blocks; ++p) {
-      if (!jacobian_blocks_[p]) continue;
-      const int offset = offsets[__builtin_ctz(block.groups[p])] + block.indices[p];
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-          j(jacobian_blocks_[p], rows, sizes[p]);
-      gradient->segment(offset, sizes[p]).noalias() += rho[1] * (j.transpose() * r);
-    }
+    if (!any_jacobian) continue;
+    visited.block = static_cast<int>(b);
+    visited.rows = rows;
+    visited.squared = squared;
+    std::copy(rho, rho + 3, visited.rho);
+    visitor->Visit(visited);
   }
   double total = 0;
   for (double c : term_costs_) total += c;

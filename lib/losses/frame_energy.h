@@ -65,6 +65,36 @@ class FrameEnergy {
   // cost is not finite; *error then names the frame, the term and the cause.
   [[nodiscard]] bool TryEvaluate(unsigned groups, double* cost, Eigen::VectorXd* gradient,
                                  std::string* error);
+  // One residual block's contribution at the current parameters, for solvers that assemble
+  // their own normal equations: its residuals and its Jacobians w.r.t. the parameter blocks in
+  // the visited groups (row-major, rows x size; null for blocks outside them), with the robust
+  // loss's rho(s), rho'(s), rho''(s) at s = |r|^2 (1, 0 without a loss).
+  struct BlockJacobian {
+    int block = 0;
+    int rows = 0;
+    const double* residuals = nullptr;
+    double* const* jacobians = nullptr;
+    double rho[3] = {0, 1, 0};
+    double squared = 0;
+  };
+  class BlockVisitor {
+   public:
+    virtual ~BlockVisitor() = default;
+    virtual void Visit(const BlockJacobian& block) = 0;
+  };
+  // As TryEvaluate, handing each block with a Jacobian w.r.t. `groups` to `visitor` instead of
+  // summing a gradient. `new_point` false reuses the model evaluated at the last call (the
+  // parameters unchanged since).
+  [[nodiscard]] bool TryEvaluateBlocks(unsigned groups, bool new_point, double* cost,
+                                       BlockVisitor* visitor, std::string* error);
+  // Block b's parameter blocks: sizes, groups and start within their group (see TryEvaluate).
+  const std::vector<int32_t>& BlockSizes(int b) const {
+    return blocks_[b].cost->parameter_block_sizes();
+  }
+  int BlockRows(int b) const { return blocks_[b].cost->num_residuals(); }
+  const std::vector<ParameterGroup>& BlockGroups(int b) const { return blocks_[b].groups; }
+  const std::vector<int>& BlockIndices(int b) const { return blocks_[b].indices; }
+
   // As TryEvaluate; throws Error on failure.
   double Evaluate(unsigned groups, Eigen::VectorXd* gradient);
   // Cost of each term at the current parameters, by term name; sums to Evaluate's cost.
@@ -82,6 +112,7 @@ class FrameEnergy {
     std::vector<int> indices;            // per parameter block, its start within its group
     int term = 0;
   };
+  class GradientSink;
   std::string FailureMessage(int term, const char* cause) const;
 
   const Character& character_;

@@ -5,10 +5,17 @@
 // foreground pixel -((distance to the nearest background pixel) - 0.5), so 4-neighbours across
 // the contour hold +0.5 and -0.5 and the bilinear value is 0 at their midpoint. A mask without
 // contour (all background / all foreground) gives the constant +(w + h) / -(w + h).
+// Only the mask's bounding box grown by kMargin px is transformed (OpenCV's exact L2 on that
+// region: every foreground pixel and its nearest background pixel lie inside it); a pixel
+// outside it is at the distance to the nearest contour pixel (a foreground pixel with a
+// background 4-neighbour, which the nearest foreground pixel always is), found by search. The
+// field equals the whole image's transform at every pixel, at a fraction of its time and memory
+// (a studio mask covers ~10% of the image).
 #pragma once
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace deepcap {
 
@@ -18,9 +25,14 @@ class DistanceField {
   // `mask`: CV_8U, non-zero = foreground. Throws Error for another type or an empty mask.
   explicit DistanceField(const cv::Mat& mask);
 
-  int width() const { return distance_.cols; }
-  int height() const { return distance_.rows; }
-  const cv::Mat& distance() const { return distance_; }  // CV_32F signed distance, px
+  static constexpr int kMargin = 32;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Signed distance at pixel (x, y) inside the image, px.
+  float At(int x, int y) const;
+  // The whole field as a CV_32F image (At at every pixel; for tests and inspection).
+  cv::Mat Dense() const;
 
   // Bilinear value at a pixel position (clamped to the image border) and its exact gradient
   // (the derivative of the bilinear interpolant, so value and gradient are consistent).
@@ -33,9 +45,13 @@ class DistanceField {
   bool IsForeground(const Eigen::Vector2d& pixel) const;
 
  private:
-  cv::Mat distance_;
-  cv::Mat sobel_x_, sobel_y_;
-  cv::Mat mask_;
+  float Outside(int x, int y) const;  // At, for a pixel outside roi_
+
+  int width_ = 0, height_ = 0;
+  cv::Rect roi_;                    // where distance_ holds the field
+  cv::Mat distance_;                // CV_32F, roi_'s size
+  float constant_ = 0;              // the field of a mask without contour (roi_ empty)
+  std::vector<cv::Point> contour_;  // contour pixels, image coordinates
 };
 
 }  // namespace deepcap

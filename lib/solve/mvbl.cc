@@ -322,9 +322,29 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
   energy.SetObservations(observations);
   LoadParameters(*result, &energy.parameters());
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_before[term] = cost;
-  const ceres::Solver::Summary summary =
-      SolveSparse(options_.deformation_iterations, options_.log_solver, &energy.problem());
-  result->deformation_iterations = static_cast<int>(summary.iterations.size());
+  if (options_.deformation_solver == MvblDeformationSolver::kCeres) {
+    const ceres::Solver::Summary summary =
+        SolveSparse(options_.deformation_iterations, options_.log_solver, &energy.problem());
+    result->deformation_iterations = static_cast<int>(summary.iterations.size());
+  } else {
+    if (!deformation_solver_) {
+      NodeBlockSolverOptions solver;
+      solver.max_iterations = options_.deformation_iterations;
+      if (options_.deformation_solver == MvblDeformationSolver::kCholesky)
+        solver.linear_solver = NodeBlockLinearSolver::kCholesky;
+      deformation_solver_ = std::make_unique<NodeBlockSolver>(&energy, solver);
+    }
+    const NodeBlockSolverSummary summary = deformation_solver_->Solve();
+    // Counted as Ceres counts: the start and every step tried.
+    result->deformation_iterations = summary.iterations + 1;
+    if (options_.log_solver)
+      std::fprintf(stderr,
+                   "deformation: cost %.6e -> %.6e, %d steps (%d accepted), evaluation %.1f ms, "
+                   "linear solves %.1f ms, cg %d\n",
+                   summary.initial_cost, summary.final_cost, summary.iterations,
+                   summary.successful_steps, 1e3 * summary.evaluate_seconds,
+                   1e3 * summary.linear_seconds, summary.cg_iterations);
+  }
   result->node_euler = energy.parameters().NodeEulerVector();
   result->node_translation = energy.parameters().NodeTranslationVector();
   for (const auto& [term, cost] : energy.CostPerTerm()) result->cost_after[term] = cost;

@@ -27,8 +27,14 @@
 #include "model/camera.h"
 #include "model/character.h"
 #include "model/embedded_graph.h"
+#include "solve/node_block_solver.h"
 
 namespace deepcap {
+
+// The deformation stage's solver: our node-block Levenberg-Marquardt (solve/node_block_solver.h:
+// the same iteration as Ceres', on the non-zero rows only) with conjugate gradients or CHOLMOD
+// for its steps, or Ceres' SPARSE_NORMAL_CHOLESKY, for comparison.
+enum class MvblDeformationSolver { kConjugateGradients, kCholesky, kCeres };
 
 struct MvblOptions {
   bool pose_stage = true;
@@ -50,9 +56,10 @@ struct MvblOptions {
   double huber_px = 8.0;       // reprojection error beyond which a detection is down-weighted
   int reweighting_rounds = 3;  // pose solves with updated detection weights
   int pose_iterations = 50;
-  // Few: with the previous frame's deformation as the start, the cost settles within 3 to 4
-  // Levenberg-Marquardt steps and later steps are mostly rejected.
-  int deformation_iterations = 6;
+  // Few: with the previous frame's deformation (and trust region) as the start, the cost settles
+  // within 3 to 4 Levenberg-Marquardt steps. On 40 DDC test frames 4 instead of 6 cost 0.02
+  // AMVIoU points and a third of the time.
+  int deformation_iterations = 4;
   // Optional joint refinement after both stages: DOFs, t, A and T together over all five terms
   // (the silhouette and keypoint-graph terms with their pose derivatives), from the stages'
   // solution, with the pose stage's detection weights and its DOF prior. All but the prismatic
@@ -69,6 +76,7 @@ struct MvblOptions {
   // DOF unit^2 (PosePriorTerm): it settles what the landmarks do not observe (redundant spine
   // joints, limb twist).
   double dof_prior_weight = 100.0;
+  MvblDeformationSolver deformation_solver = MvblDeformationSolver::kConjugateGradients;
   bool log_solver = false;  // Ceres' progress and full reports of the sparse stages to stderr
 };
 
@@ -131,6 +139,7 @@ class MvblSolver {
   std::unique_ptr<DeformationLayer> layer_;  // with a graph
   // The deformation stage's energy, built at the first frame and re-targeted to each frame.
   std::unique_ptr<FrameEnergy> deformation_energy_;
+  std::unique_ptr<NodeBlockSolver> deformation_solver_;
   // The pose stage's energy (L_kp, L_limit and the DOF prior), reused for every round, restart
   // and frame.
   std::unique_ptr<FrameEnergy> pose_energy_;

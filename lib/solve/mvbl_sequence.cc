@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 #include "core/stopwatch.h"
@@ -39,14 +40,21 @@ bool FitMvblSequence(const Sequence& sequence, const Character& character,
   }
   MvblProgressWriter progress(progress_path, header, /*append=*/resumed > 0);
 
+  // The next frame's observations (masks decoded, distance transforms) are read on a second
+  // thread while this frame is solved: on 2 cores that reading is as long as the solve.
+  const auto read = [&](int frame) {
+    return ReadFrameObservations(sequence, frame, character.landmarks, run.observations);
+  };
+  std::future<FrameObservations> next;
+  if (resumed < frames.size()) next = std::async(std::launch::async, read, frames[resumed]);
   const auto start = std::chrono::steady_clock::now();
   for (size_t k = resumed; k < frames.size(); ++k) {
     if (run.stop_after_frames >= 0 && k - resumed == static_cast<size_t>(run.stop_after_frames))
       return false;
     const int frame = frames[k];
-    const MvblFrameResult result = solver.SolveFrame(
-        ReadFrameObservations(sequence, frame, character.landmarks, run.observations),
-        previous.get());
+    const FrameObservations observations = next.get();
+    if (k + 1 < frames.size()) next = std::async(std::launch::async, read, frames[k + 1]);
+    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
     const nlohmann::json report = MvblFrameReport(result);
     progress.Write({frame, result, report});
     record(frame, result, report);

@@ -11,6 +11,7 @@
 #include "io/character_io.h"
 #include "io/mesh_io.h"
 #include "io/sequence.h"
+#include "solve/frame_observations_io.h"
 #include "solve/mvbl.h"
 #include "synth/synthesizer.h"
 #include "test_data.h"
@@ -89,6 +90,25 @@ void BM_MvblStageDdc14Cameras(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MvblStageDdc14Cameras)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// What `deepcap mvbl` does per frame besides the stages: one frame's observations read as the
+// deformation stage needs them (14 masks decoded, their distance fields, the detections).
+void BM_ReadFrameObservationsDdc14Cameras(benchmark::State& state) {
+  if (!std::filesystem::exists(kDdc + "ddc.character")) {
+    state.SkipWithError("shared DDC data not found");
+    return;
+  }
+  const DdcClip& clip = Clip();
+  ObservationRequest request;
+  request.silhouettes = true;
+  int f = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ReadFrameObservations(*clip.sequence, clip.sequence->info().frames[f],
+                                                   clip.character->landmarks, request));
+    f = (f + 1) % kFrames;
+  }
+}
+BENCHMARK(BM_ReadFrameObservationsDdc14Cameras)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace deepcap

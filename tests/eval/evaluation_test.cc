@@ -3,12 +3,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "core/error.h"
+#include "io/character_io.h"
+#include "io/mesh_io.h"
 #include "io/points_json.h"
+#include "io/sequence.h"
 #include "io/skeletool_meshes.h"
 #include "small_ddc_recipe.h"
 #include "synth/synthesizer.h"
@@ -93,6 +97,12 @@ TEST_F(EvaluationTest, GroundTruthScoresPerfectly) {
   EXPECT_EQ(j["frames_accel"], 2);
   EXPECT_NEAR(j["accel_error_mm"].get<double>(), 0.0, 1e-9);
   EXPECT_GT(j["accel_gt_mm"].get<double>(), 0.0);
+  // The vertex error over all four frames with true meshes (not only the surface frames).
+  ASSERT_TRUE(report.vertex_error.has_value());
+  EXPECT_EQ(j["frames_vertex"], 4);
+  EXPECT_NEAR(j["vertex_max_mm"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["hand_vertex_p95_mm"].get<double>(), 0.0, 1e-9);  // DDC has hand joints
+  EXPECT_GT(report.vertex_error->hand_vertices, 0);
 
   const std::string csv = *dir_ + "/frames.csv", png = *dir_ + "/pck.png";
   WritePerFrameCsv(csv, report, {"a", "b", "c"});
@@ -108,10 +118,16 @@ TEST_F(EvaluationTest, GroundTruthScoresPerfectly) {
   EXPECT_THAT(FormatReportTable({report}, {"gt"}), HasSubstr("100.00"));
 }
 
-TEST_F(EvaluationTest, GlobalOffsetCountsOnlyInGle) {
+TEST_F(EvaluationTest, GlobalOffsetCountsOnlyInGleAndVertexError) {
   const EvaluationReport report =
       RunEvaluation(Options(GroundTruthPrediction("shifted", Eigen::Vector3d(30, 0, 40))));
   EXPECT_NEAR(report.pose_summary.gle_mm, 50.0, 1e-9);
+  ASSERT_TRUE(report.vertex_error.has_value());  // no alignment: every vertex 50 mm off
+  EXPECT_NEAR(report.vertex_error->mean_mm, 50.0, 1e-3);
+  EXPECT_NEAR(report.vertex_error->median_mm, 50.0, 1e-3);
+  EXPECT_NEAR(report.vertex_error->p95_mm, 50.0, 1e-3);
+  EXPECT_NEAR(report.vertex_error->max_mm, 50.0, 1e-3);
+  EXPECT_NEAR(report.vertex_error->hand_mean_mm, 50.0, 1e-3);
   EXPECT_DOUBLE_EQ(report.pose_summary.pck, 100.0);
   EXPECT_NEAR(report.pose_summary.mpjpe_pa_mm, 0.0, 1e-6);
   ASSERT_TRUE(report.surface_summary.has_value());
@@ -132,6 +148,69 @@ TEST_F(EvaluationTest, JitterCountsInTheAccelerationError) {
   EXPECT_NEAR(report.acceleration->error_mm, (4 + 2) / 2.0, 1e-6);
 }
 
+TEST_F(EvaluationTest, HandVerticesMovedCountInTheHandFigures) {
+  // The character's hand vertices 10 mm off in z on every frame, the rest exact.
+  const std::string dir = GroundTruthPrediction("hands_off", Eigen::Vector3d::Zero());
+  const std::vector<int> hands =
+      HandVertices(LoadCharacter(deepcap::Sequence::Open(Sequence()).CharacterPath()));
+  ASSERT_FALSE(hands.empty());
+  MeshSequence m = ReadSkeletoolMeshes(dir + "/meshes.meshes");
+  for (auto& frame : m.frames) {
+    for (int v : hands) frame[v].z() += 10;
+  }
+  WriteSkeletoolMeshes(dir + "/meshes.meshes", m);
+  const EvaluationReport report = RunEvaluation(Options(dir));
+  ASSERT_TRUE(report.vertex_error.has_value());
+  const VertexErrorSummary& v = *report.vertex_error;
+  EXPECT_EQ(v.hand_vertices, static_cast<int>(hands.size()));
+  EXPECT_NEAR(v.hand_mean_mm, 10.0, 1e-3);
+  EXPECT_NEAR(v.hand_p95_mm, 10.0, 1e-3);
+  EXPECT_NEAR(v.max_mm, 10.0, 1e-3);
+  EXPECT_NEAR(v.median_mm, 0.0, 1e-3);  // the hands are under 7 % of the vertices
+  EXPECT_NEAR(v.mean_mm, 10.0 * hands.size() / v.vertices, 1e-3);
+  const nlohmann::json j = ReportToJson(report);
+  EXPECT_NEAR(j["hand_vertex_mean_mm"].get<double>(), 10.0, 1e-3);
+  EXPECT_THAT(FormatReportTable({report}, {"hands"}), HasSubstr("V95(mm)"));
+}
+
+TEST_F(EvaluationTest, MeshFilesInAnotherVertexCountHaveNoVertexError) {
+  // Per-frame .ply predictions of frames 40 and 42 (the surface frames): first the true meshes,
+  // then with the last vertex and its faces dropped (another topology: no vertex order to trust).
+  const std::string dir = GroundTruthPrediction("ply_pred", Eigen::Vector3d::Zero(), false);
+  const Character character = LoadCharacter(deepcap::Sequence::Open(Sequence()).CharacterPath());
+  const MeshSequence m = ReadSkeletoolMeshes(Sequence() + "/gt/meshes.meshes");
+  auto write = [&](bool drop_last) {
+    for (size_t i = 0; i < m.frame_ids.size(); ++i) {
+      if (m.frame_ids[i] % 2 != 0) continue;
+      Mesh mesh;
+      mesh.vertices = m.frames[i];
+      mesh.faces = character.mesh.faces;
+      if (drop_last) {
+        const int last = static_cast<int>(mesh.vertices.size()) - 1;
+        mesh.vertices.pop_back();
+        mesh.faces.erase(
+            std::remove_if(mesh.faces.begin(), mesh.faces.end(),
+                           [&](const Eigen::Vector3i& f) { return (f.array() == last).any(); }),
+            mesh.faces.end());
+      }
+      char name[32];
+      std::snprintf(name, sizeof(name), "/%06d.ply", m.frame_ids[i]);
+      WritePly(dir + name, mesh);
+    }
+  };
+  write(false);
+  EvaluationReport report = RunEvaluation(Options(dir));
+  ASSERT_TRUE(report.vertex_error.has_value());
+  EXPECT_EQ(report.vertex_error->frames, 2);
+  EXPECT_NEAR(report.vertex_error->max_mm, 0.0, 1e-3);
+  write(true);
+  report = RunEvaluation(Options(dir));
+  ASSERT_TRUE(report.surface_summary.has_value());
+  EXPECT_GT(report.surface_summary->amv_iou, 99.0);
+  EXPECT_FALSE(report.vertex_error.has_value());
+  EXPECT_TRUE(ReportToJson(report)["vertex_p95_mm"].is_null());
+}
+
 TEST_F(EvaluationTest, NoMeshesGiveNullSurfaceMetrics) {
   const EvaluationReport report =
       RunEvaluation(Options(GroundTruthPrediction("no_meshes", Eigen::Vector3d::Zero(), false)));
@@ -141,6 +220,11 @@ TEST_F(EvaluationTest, NoMeshesGiveNullSurfaceMetrics) {
   EXPECT_TRUE(j["RVIoU"].is_null());
   EXPECT_TRUE(j["SVIoU"].is_null());
   EXPECT_EQ(j["frames_surface"], 0);
+  EXPECT_FALSE(report.vertex_error.has_value());
+  for (const char* key : {"vertex_mean_mm", "vertex_median_mm", "vertex_p95_mm", "vertex_max_mm",
+                          "hand_vertex_mean_mm", "hand_vertex_p95_mm"})
+    EXPECT_TRUE(j[key].is_null()) << key;
+  EXPECT_EQ(j["frames_vertex"], 0);
   EXPECT_DOUBLE_EQ(j["PCK3D"].get<double>(), 100.0);
 }
 
@@ -247,6 +331,12 @@ TEST(FrameCoverage, SaysHowManyFramesAndHowToScoreAll) {
   report.surface.resize(20);
   EXPECT_EQ(DescribeFrameCoverage(report, options, 20),
             "eval: scored 20 of 20 frames for pose (every 1) and 20 for the surface (every 1)");
+  report.vertex_error = VertexErrorSummary{};
+  report.vertex_error->frames = 20;
+  EXPECT_EQ(DescribeFrameCoverage(report, options, 20),
+            "eval: scored 20 of 20 frames for pose (every 1) and 20 for the surface (every 1); the "
+            "vertex error over 20 (every frame with predicted and true meshes)");
+  report.vertex_error.reset();
   report.surface_summary.reset();
   EXPECT_EQ(DescribeFrameCoverage(report, options, 20),
             "eval: scored 20 of 20 frames for pose (every 1), none for the surface (the "

@@ -33,7 +33,7 @@ TEST(DistanceFieldTest, HandComputedValuesOnASquare) {
   const DistanceField field(SquareMask());
   ASSERT_EQ(field.width(), 20);
   ASSERT_EQ(field.height(), 20);
-  const cv::Mat& d = field.distance();
+  const cv::Mat d = field.Dense();
   EXPECT_FLOAT_EQ(d.at<float>(10, 10), -4.5f);                  // 5 px to background column 15
   EXPECT_FLOAT_EQ(d.at<float>(10, 2), 2.5f);                    // 3 px to foreground column 5
   EXPECT_NEAR(d.at<float>(2, 2), std::sqrt(18.0) - 0.5, 1e-4);  // to the corner pixel (5, 5)
@@ -53,6 +53,56 @@ TEST(DistanceFieldTest, HandComputedValuesOnASquare) {
   EXPECT_FALSE(field.IsForeground({std::nan(""), 10}));
 }
 
+// The whole image's transform, as the field was computed before it kept only the mask's box.
+cv::Mat WholeImageField(const cv::Mat& mask) {
+  cv::Mat foreground, background, inside, outside;
+  cv::compare(mask, 0, foreground, cv::CMP_NE);
+  cv::bitwise_not(foreground, background);
+  cv::distanceTransform(foreground, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  cv::distanceTransform(background, outside, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  cv::Mat d(mask.size(), CV_32F);
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x)
+      d.at<float>(y, x) = foreground.at<uchar>(y, x) ? 0.5f - inside.at<float>(y, x)
+                                                     : outside.at<float>(y, x) - 0.5f;
+  return d;
+}
+
+TEST(DistanceFieldTest, EqualsTheWholeImageTransformEverywhere) {
+  // Blobs far from the border (pixels outside the transformed box), one touching it, a thin
+  // shape with holes, and random speckle.
+  std::vector<cv::Mat> masks = {DiskMask(300, 200, 150.2, 90.7, 12.5),
+                                DiskMask(200, 150, 3.0, 140.0, 20.0)};
+  cv::Mat ring = DiskMask(240, 180, 100, 100, 40);
+  cv::circle(ring, {100, 100}, 20, 0, -1);
+  cv::line(ring, {10, 170}, {230, 120}, 1, 1);
+  masks.push_back(ring);
+  cv::Mat speckle = cv::Mat::zeros(120, 160, CV_8U);
+  std::mt19937 rng(5);
+  for (int i = 0; i < 30; ++i) speckle.at<uchar>(40 + rng() % 40, 50 + rng() % 60) = 255;
+  masks.push_back(speckle);
+  for (const cv::Mat& mask : masks) {
+    const DistanceField field(mask);
+    const cv::Mat whole = WholeImageField(mask);
+    cv::Mat sobel_x, sobel_y;
+    cv::Sobel(whole, sobel_x, CV_32F, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+    cv::Sobel(whole, sobel_y, CV_32F, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+    int outside_box = 0;
+    for (int y = 0; y < mask.rows; ++y) {
+      for (int x = 0; x < mask.cols; ++x) {
+        ASSERT_EQ(field.At(x, y), whole.at<float>(y, x)) << x << ", " << y;
+        EXPECT_EQ(field.IsForeground(Eigen::Vector2d(x, y)), mask.at<uchar>(y, x) != 0);
+        // The same Sobel sums in another order: equal to float rounding.
+        const Eigen::Vector2d g(sobel_x.at<float>(y, x), sobel_y.at<float>(y, x));
+        if (g.norm() > 0)
+          EXPECT_LT((field.OutwardNormal(Eigen::Vector2d(x, y)) - g.normalized()).norm(), 1e-4);
+        outside_box += whole.at<float>(y, x) > DistanceField::kMargin + 1;
+      }
+    }
+    if (&mask == &masks.front()) EXPECT_GT(outside_box, mask.rows * mask.cols / 2);
+  }
+}
+
 TEST(DistanceFieldTest, ZeroCrossingHalfWayAcrossTheContour) {
   const cv::Mat mask = DiskMask(80, 60, 41.3, 28.6, 17.2);
   const DistanceField field(mask);
@@ -65,7 +115,7 @@ TEST(DistanceFieldTest, ZeroCrossingHalfWayAcrossTheContour) {
         const Eigen::Vector2d mid(x + 0.5 * step.x, y + 0.5 * step.y);
         EXPECT_NEAR(field.Value(mid), 0.0, 1e-6);
         const double sign = mask.at<uchar>(y, x) ? -1 : 1;
-        EXPECT_FLOAT_EQ(field.distance().at<float>(y, x), 0.5f * sign);
+        EXPECT_FLOAT_EQ(field.At(x, y), 0.5f * sign);
         ++pairs;
       }
     }
@@ -78,7 +128,7 @@ TEST(DistanceFieldTest, SignsInsideAndOutside) {
   const DistanceField field(mask);
   for (int y = 0; y < mask.rows; ++y) {
     for (int x = 0; x < mask.cols; ++x) {
-      const float d = field.distance().at<float>(y, x);
+      const float d = field.At(x, y);
       if (mask.at<uchar>(y, x)) {
         EXPECT_LE(d, -0.5f);
       } else {
@@ -138,7 +188,7 @@ TEST(DistanceFieldTest, OutwardNormalPointsAwayFromTheForeground) {
 
 TEST(DistanceFieldTest, MasksWithoutContour) {
   const DistanceField empty(cv::Mat::zeros(10, 12, CV_8U));
-  EXPECT_FLOAT_EQ(empty.distance().at<float>(3, 4), 22.0f);
+  EXPECT_FLOAT_EQ(empty.At(4, 3), 22.0f);
   EXPECT_FALSE(empty.IsForeground({3, 4}));
   EXPECT_EQ(empty.OutwardNormal({3, 4}), Eigen::Vector2d::Zero());
   const DistanceField full(cv::Mat(10, 12, CV_8U, cv::Scalar(255)));

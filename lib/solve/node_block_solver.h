@@ -1,0 +1,71 @@
+// Levenberg-Marquardt over the embedded graph's node parameters (A_k, T_k) of a FrameEnergy with
+// everything else held: MVBL's deformation stage. Same iteration as Ceres' trust region
+// (Jacobi-scaled Levenberg-Marquardt, its radius updates and step acceptance), but the normal
+// equations are assembled in 6 x 6 node blocks from the rows that are non-zero: a vertex's
+// silhouette block has rows in every camera but is non-zero only where the vertex is on a
+// boundary, and Ceres' SPARSE_NORMAL_CHOLESKY pays for every structural row. The pattern (which
+// node pairs share a residual block) is fixed by the energy, so CHOLMOD's symbolic analysis is
+// done once for all frames and each step is one numeric supernodal factorisation.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "losses/frame_energy.h"
+
+namespace deepcap {
+
+// How each step's damped normal equations are solved: exactly by CHOLMOD's supernodal Cholesky
+// (analysed once), or by conjugate gradients preconditioned with the inverse 6 x 6 node blocks
+// (each iteration one product with the node-block H), stopped at a relative residual.
+enum class NodeBlockLinearSolver { kCholesky, kConjugateGradients };
+
+struct NodeBlockSolverOptions {
+  NodeBlockLinearSolver linear_solver = NodeBlockLinearSolver::kConjugateGradients;
+  int max_cg_iterations = 100;
+  // |H d + g| / |g| at which conjugate gradients stop. On 40 DDC test frames 3e-2 and 1e-2 give
+  // the same accuracy as exact steps (AMVIoU within 0.05 points) with a third fewer iterations.
+  double cg_tolerance = 3e-2;
+  int max_iterations = 6;  // linear solves (steps tried), as Ceres' max_num_iterations
+  double initial_trust_region_radius = 1e4;
+  // Each Solve after the first starts from the previous one's final radius instead: consecutive
+  // frames have similar curvature, so fewer first steps are rejected.
+  bool keep_trust_region_radius = true;
+  double function_tolerance = 1e-6;  // relative cost change that ends the solve
+  double min_relative_decrease = 1e-3;
+  double min_lm_diagonal = 1e-6, max_lm_diagonal = 1e32;
+};
+
+struct NodeBlockSolverSummary {
+  int iterations = 0;  // steps tried
+  int successful_steps = 0;
+  int cg_iterations = 0;  // over all steps
+  double initial_cost = 0, final_cost = 0;
+  // Seconds in the evaluations (model, functors and the assembly of the normal equations) and
+  // in the factorisations with their solves.
+  double evaluate_seconds = 0, linear_seconds = 0;
+};
+
+class NodeBlockSolver final {
+ public:
+  // `energy` (with a graph) must outlive the solver; its blocks fix the pattern.
+  NodeBlockSolver(FrameEnergy* energy, const NodeBlockSolverOptions& options);
+  ~NodeBlockSolver();
+
+  // Solves from the energy's current A, T and leaves the solution there. Throws Error when the
+  // energy cannot be evaluated at its start; failed trial steps are rejected.
+  NodeBlockSolverSummary Solve();
+
+  // For tests: evaluates the normal equations at the energy's parameters and returns the cost;
+  // then Gradient() is J^T r and MultiplyNormal(x) J^T J x, over the node parameters in
+  // node-major order (6k + [A_k, T_k]).
+  double EvaluateNormalEquations();
+  const Eigen::VectorXd& Gradient() const;
+  Eigen::VectorXd MultiplyNormal(const Eigen::VectorXd& x) const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace deepcap
