@@ -8,13 +8,18 @@
 // --shard=i/n fits the i-th (0-based) of n contiguous chunks of the selected frames, so a
 // cluster array job can split a sequence; `deepcap merge --inputs=OUT0,OUT1,... --out=OUT` joins
 // the shards' outputs.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "apps/commands.h"
 #include "core/atomic_file.h"
 #include "core/frame_selection.h"
 #include "core/heap_reuse.h"
+#include "eval/vertex_error.h"
+#include "io/skeletool_meshes.h"
 #include "core/string_list.h"
 #include "io/graph_io.h"
 #include "io/sequence.h"
@@ -59,6 +64,43 @@ DECLARE_string(graph_mesh);
 DECLARE_string(out);
 
 namespace deepcap {
+
+namespace {
+
+// With true meshes (synthetic sequences), the fit's per-vertex error against them, over every
+// fitted frame (eval/vertex_error.h): printed and written to OUT/vertex_error.json.
+void ReportVertexError(const Sequence& sequence, const Character& character,
+                       const std::string& out) {
+  const std::string truth_path = sequence.GroundTruthMeshesPath();
+  if (!std::filesystem::exists(truth_path)) return;
+  const MeshSequence fitted = ReadSkeletoolMeshes(out + "/meshes.meshes");
+  const MeshSequence truth = ReadSkeletoolMeshes(truth_path);
+  std::vector<std::vector<Eigen::Vector3d>> predicted, expected;
+  for (size_t f = 0; f < fitted.frame_ids.size(); ++f) {
+    const auto it = std::find(truth.frame_ids.begin(), truth.frame_ids.end(), fitted.frame_ids[f]);
+    if (it == truth.frame_ids.end()) continue;
+    predicted.push_back(fitted.frames[f]);
+    expected.push_back(truth.frames[it - truth.frame_ids.begin()]);
+  }
+  if (predicted.empty()) return;
+  const VertexErrorSummary e = SummariseVertexErrors(predicted, expected, HandVertices(character));
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
+  nlohmann::json j = {{"frames", e.frames},
+                      {"vertex_mean_mm", e.mean_mm},
+                      {"vertex_median_mm", e.median_mm},
+                      {"vertex_p95_mm", e.p95_mm},
+                      {"vertex_max_mm", e.max_mm},
+                      {"hand_vertices", e.hand_vertices},
+                      {"hand_vertex_mean_mm", number(e.hand_mean_mm)},
+                      {"hand_vertex_p95_mm", number(e.hand_p95_mm)}};
+  WriteStringAtomically(out + "/vertex_error.json", j.dump(1) + "\n");
+  std::printf(
+      "mvbl: vertex error against %s over %d frames: median %.1f mm, p95 %.1f mm, hands mean "
+      "%.1f mm\n",
+      truth_path.c_str(), e.frames, e.median_mm, e.p95_mm, e.hand_mean_mm);
+}
+
+}  // namespace
 
 int RunMvbl() {
   KeepFreedHeapForReuse();  // each frame's masks and fields are tens of MB freed and taken again
@@ -139,6 +181,7 @@ int RunMvbl() {
     return 0;
   }
   std::printf("mvbl: %zu frames written to %s\n", request.frames.size(), FLAGS_out.c_str());
+  ReportVertexError(sequence, character, FLAGS_out);
   return 0;
 }
 

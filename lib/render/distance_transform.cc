@@ -69,11 +69,6 @@ float DistanceField::Outside(int x, int y) const {
   return std::sqrt(static_cast<float>(best)) - 0.5f;
 }
 
-float DistanceField::At(int x, int y) const {
-  if (roi_.contains(cv::Point(x, y))) return distance_.at<float>(y - roi_.y, x - roi_.x);
-  return Outside(x, y);
-}
-
 cv::Mat DistanceField::Dense() const {
   cv::Mat dense(height_, width_, CV_32F);
   for (int y = 0; y < height_; ++y)

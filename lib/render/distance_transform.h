@@ -30,7 +30,10 @@ class DistanceField {
   int width() const { return width_; }
   int height() const { return height_; }
   // Signed distance at pixel (x, y) inside the image, px.
-  float At(int x, int y) const;
+  float At(int x, int y) const {
+    return roi_.contains(cv::Point(x, y)) ? distance_.ptr<float>(y - roi_.y)[x - roi_.x]
+                                          : Outside(x, y);
+  }
   // The whole field as a CV_32F image (At at every pixel; for tests and inspection).
   cv::Mat Dense() const;
 
