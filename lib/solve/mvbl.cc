@@ -112,6 +112,7 @@ MvblFrameResult MvblSolver::SolveFrame(const FrameObservations& observations,
   MvblFrameResult result;
   result.dofs = previous ? previous->dofs : character_.rest_dofs;
   result.translation = previous ? previous->translation : Eigen::Vector3d::Zero();
+  result.deformation_radius = previous ? previous->deformation_radius : 0.0;
   if (graph_) {
     result.node_euler = previous && !previous->node_euler.empty()
                             ? previous->node_euler
@@ -334,7 +335,8 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
         solver.linear_solver = NodeBlockLinearSolver::kCholesky;
       deformation_solver_ = std::make_unique<NodeBlockSolver>(&energy, solver);
     }
-    const NodeBlockSolverSummary summary = deformation_solver_->Solve();
+    const NodeBlockSolverSummary summary = deformation_solver_->Solve(result->deformation_radius);
+    result->deformation_radius = summary.final_radius;
     // Counted as Ceres counts: the start and every step tried.
     result->deformation_iterations = summary.iterations + 1;
     if (options_.log_solver)

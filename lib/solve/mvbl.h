@@ -99,6 +99,9 @@ struct MvblFrameResult {
   Eigen::VectorXd dofs;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, mm
   std::vector<double> node_euler, node_translation;       // A, T (empty without a graph)
+  // The deformation solver's trust-region radius at the end of the frame, where the next frame's
+  // solve starts (0: its default start); kept by mvbl's progress so a resumed run continues alike.
+  double deformation_radius = 0;
   std::map<std::string, double> cost_before, cost_after;  // by term name
   int pose_iterations = 0, deformation_iterations = 0, refinement_iterations = 0;
   double pose_seconds = 0, deformation_seconds = 0, refinement_seconds = 0;

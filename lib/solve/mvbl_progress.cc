@@ -1,5 +1,7 @@
 #include "solve/mvbl_progress.h"
 
+#include <cmath>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -21,6 +23,7 @@ nlohmann::json FrameToJson(const MvblProgressFrame& f) {
           {"t", {r.translation.x(), r.translation.y(), r.translation.z()}},
           {"A", r.node_euler},
           {"T", r.node_translation},
+          {"radius", r.deformation_radius},
           {"report", f.report}};
 }
 
@@ -34,6 +37,10 @@ MvblProgressFrame FrameFromJson(const nlohmann::json& j) {
   f.result.translation = Eigen::Vector3d(t[0], t[1], t[2]);
   f.result.node_euler = j.at("A").get<std::vector<double>>();
   f.result.node_translation = j.at("T").get<std::vector<double>>();
+  // The deformation solver's trust region, which the next frame starts from (absent before it).
+  f.result.deformation_radius = j.value("radius", 0.0);
+  if (!std::isfinite(f.result.deformation_radius) || f.result.deformation_radius < 0)
+    throw Error("radius: expected a non-negative number");
   f.report = j.at("report");
   // The status decides how the next frame starts (after an initial pose, as a first frame).
   f.result.status = f.report.value("status", std::string(kMvblFitted));

@@ -7,6 +7,7 @@
 //      "weights": [keypoint, silhouette, arap, keypoint_graph, data_to_model]}
 //   then one line per fitted frame, in the header's frame order:
 //     {"frame": number, "dofs": [..], "t": [x, y, z] (mm), "A": [3K] (rad), "T": [3K] (mm),
+//      "radius": the deformation solver's final trust-region radius (the next frame's start),
 //      "report": the frame's report.json entry}
 // Doubles are written with round-trip precision, so a resumed run produces the same outputs.
 #pragma once

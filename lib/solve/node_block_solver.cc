@@ -27,7 +27,7 @@ class NodeBlockSolver::Impl final : public FrameEnergy::BlockVisitor {
     BuildPattern();
   }
 
-  NodeBlockSolverSummary Solve();
+  NodeBlockSolverSummary Solve(double initial_radius);
   double EvaluateNormalEquations() {
     double cost = 0;
     std::string error;
@@ -70,7 +70,6 @@ class NodeBlockSolver::Impl final : public FrameEnergy::BlockVisitor {
   std::vector<int> value_of_;               // per pair and column of l: its first value
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper> cholesky_;
   bool analysed_ = false;
-  double last_radius_ = 0;
   Eigen::VectorXd damping_;  // per parameter, added to H's diagonal
   std::vector<Eigen::LLT<Block6>> preconditioner_;
   Eigen::VectorXd cg_r_, cg_z_, cg_p_, cg_q_;
@@ -342,7 +341,7 @@ void NodeBlockSolver::Impl::AddToParameters(const Eigen::VectorXd& delta, double
   }
 }
 
-NodeBlockSolverSummary NodeBlockSolver::Impl::Solve() {
+NodeBlockSolverSummary NodeBlockSolver::Impl::Solve(double initial_radius) {
   NodeBlockSolverSummary summary;
   double cost = 0;
   std::string error;
@@ -350,9 +349,7 @@ NodeBlockSolverSummary NodeBlockSolver::Impl::Solve() {
   if (!EvaluateJacobians(true, &cost, &error)) throw Error(error);
   summary.evaluate_seconds += SecondsSince(start);
   summary.initial_cost = cost;
-  double radius = options_.keep_trust_region_radius && last_radius_ > 0
-                      ? last_radius_
-                      : options_.initial_trust_region_radius;
+  double radius = initial_radius > 0 ? initial_radius : options_.initial_trust_region_radius;
   double decrease = 2.0;
   Eigen::VectorXd delta, h_delta(g_.size());
   for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
@@ -401,7 +398,7 @@ NodeBlockSolverSummary NodeBlockSolver::Impl::Solve() {
     summary.evaluate_seconds += SecondsSince(start);
   }
   summary.final_cost = cost;
-  last_radius_ = radius;
+  summary.final_radius = radius;
   return summary;
 }
 
@@ -410,7 +407,9 @@ NodeBlockSolver::NodeBlockSolver(FrameEnergy* energy, const NodeBlockSolverOptio
 
 NodeBlockSolver::~NodeBlockSolver() = default;
 
-NodeBlockSolverSummary NodeBlockSolver::Solve() { return impl_->Solve(); }
+NodeBlockSolverSummary NodeBlockSolver::Solve(double initial_radius) {
+  return impl_->Solve(initial_radius);
+}
 
 double NodeBlockSolver::EvaluateNormalEquations() { return impl_->EvaluateNormalEquations(); }
 

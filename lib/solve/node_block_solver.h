@@ -28,9 +28,6 @@ struct NodeBlockSolverOptions {
   double cg_tolerance = 3e-2;
   int max_iterations = 6;  // linear solves (steps tried), as Ceres' max_num_iterations
   double initial_trust_region_radius = 1e4;
-  // Each Solve after the first starts from the previous one's final radius instead: consecutive
-  // frames have similar curvature, so fewer first steps are rejected.
-  bool keep_trust_region_radius = true;
   double function_tolerance = 1e-6;  // relative cost change that ends the solve
   double min_relative_decrease = 1e-3;
   double min_lm_diagonal = 1e-6, max_lm_diagonal = 1e32;
@@ -41,6 +38,7 @@ struct NodeBlockSolverSummary {
   int successful_steps = 0;
   int cg_iterations = 0;  // over all steps
   double initial_cost = 0, final_cost = 0;
+  double final_radius = 0;  // the trust region at the end, a start for the next frame
   // Seconds in the evaluations (model, functors and the assembly of the normal equations) and
   // in the factorisations with their solves.
   double evaluate_seconds = 0, linear_seconds = 0;
@@ -52,9 +50,11 @@ class NodeBlockSolver final {
   NodeBlockSolver(FrameEnergy* energy, const NodeBlockSolverOptions& options);
   ~NodeBlockSolver();
 
-  // Solves from the energy's current A, T and leaves the solution there. Throws Error when the
-  // energy cannot be evaluated at its start; failed trial steps are rejected.
-  NodeBlockSolverSummary Solve();
+  // Solves from the energy's current A, T and leaves the solution there, starting with the trust
+  // region `initial_radius` (<= 0: the options'; MVBL passes the previous frame's final radius, as
+  // consecutive frames have similar curvature and fewer first steps are then rejected). Throws
+  // Error when the energy cannot be evaluated at its start; failed trial steps are rejected.
+  NodeBlockSolverSummary Solve(double initial_radius = 0);
 
   // For tests: evaluates the normal equations at the energy's parameters and returns the cost;
   // then Gradient() is J^T r and MultiplyNormal(x) J^T J x, over the node parameters in
