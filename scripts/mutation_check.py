@@ -467,18 +467,27 @@ X_NUM = re.compile(rb"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 def x_targets(data):
     """DirectX .X text: numbers inside Mesh (positions, faces), SkinWeights, AnimationKey,
     FrameTransformMatrix and AnimTicksPerSecond; normals, texture coordinates, templates and
-    comments are no targets. A line holding only 'N;' is a count (or the key type)."""
+    comments are no targets. A line holding only 'N;' is a count (or the key type; in SkinWeights
+    only the first such line, nWeights)."""
     spec = TextSpec()
     stack = []
     pos = 0
+    weight_count_seen = False
     for line in data.split(b"\n"):
         stripped = line.strip()
         opened = b"{" in line
         if opened:
             stack.append(stripped.split()[0] if stripped.split() else b"")
+            weight_count_seen = False
         top = stack[-1] if stack else b""
+        # In SkinWeights only the first 'N;' line is the count (nWeights); a later one is the
+        # last vertex index of the list, any other index in range keeps the file valid.
+        is_count = bool(re.match(rb"^\s*\d+;\s*$", line)) and not (
+            top == b"SkinWeights" and weight_count_seen)
+        if top == b"SkinWeights" and is_count:
+            weight_count_seen = True
         if top in X_USED and not opened and not stripped.startswith(b"\""):
-            if re.match(rb"^\s*\d+;\s*$", line):
+            if is_count:
                 m = re.search(rb"\d+", line)
                 add_count(spec, (pos + m.start(), pos + m.end(), m.group()), "%s count" %
                           top.decode())
@@ -1384,7 +1393,7 @@ READERS = [
                               "--graph_mesh=%s/ddc/ddc_graph.obj" % case,
                               "--out=%s/graph.json" % out],
            TEXT_CLASSES, ("ddc",), targets=obj_targets),
-    Reader("graph mesh (.off, assimp)", "mesh_io (ReadMeshWithAssimp) assimp_scene",
+    Reader("graph mesh (.off)", "mesh_io (ReadOff)",
            "ddc_graph.off", "text",
            lambda case, out: ["build-graph", "--character=%s/ddc/ddc.character" % case,
                               "--graph_mesh=%s/ddc_graph.off" % case,
@@ -1422,7 +1431,8 @@ READERS = [
                               "--landmarks_out=%s/landmarks.json" % out],
            JSON_CLASSES, ("small.bvh", "cmu_to_bcn_epileptic.json"), targets=retarget_fields,
            others=("small.bvh",), timeout=20),
-    Reader("assimp character + animation (.X)", "assimp_character assimp_animation assimp_scene",
+    Reader("assimp character + animation (.X)",
+           "x_text_check assimp_character assimp_animation assimp_scene",
            "bcn/BCN_Epileptic.X", "text",
            lambda case, out: ["pose", "--character=%s/bcn/BCN_Epileptic.X" % case,
                               "--motion=%s/bcn/BCN_Epileptic.X" % case, "--frames=0,20",

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "io/x_text_check.h"
 
 namespace deepcap {
 namespace {
@@ -55,6 +56,8 @@ const aiScene* ImportScene(Assimp::Importer* importer, const std::string& path, 
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error))
     throw Error(path + ": cannot open file for reading");
+  // assimp's X parser wraps negative and overflowing counts and indices without a word.
+  CheckXFileBeforeImport(path);
   ScopedErrorLog log;
   const aiScene* scene = importer->ReadFile(path, flags);
   if (scene == nullptr || scene->mRootNode == nullptr)

@@ -13,7 +13,8 @@
 namespace deepcap {
 
 // Imports `path` with `flags`; throws Error naming the file when it is missing, assimp cannot
-// read it, or (with `require_meshes`) it holds no mesh. The scene is owned by `importer`.
+// read it, or (with `require_meshes`) it holds no mesh. A text .X file is checked first
+// (io/x_text_check.h). The scene is owned by `importer`.
 const aiScene* ImportScene(Assimp::Importer* importer, const std::string& path, unsigned flags,
                            bool require_meshes = true);
 

@@ -111,6 +111,11 @@ Character ReadSkeletoolCharacter(const std::string& path, const CharacterOptions
     file.Fail("header 'skeletool character file v1.0'", tokens.empty() ? "" : tokens[0]);
   const fs::path dir = fs::path(path).parent_path();
   std::string skeleton_path, mesh_path, skin_path, pose_path;
+  struct Entry {
+    std::string keyword, written;
+    int line;
+  };
+  std::vector<Entry> entries;
   while (file.NextTokens(&tokens)) {
     const std::string keyword(tokens[0]);
     std::string* target = keyword == "skeleton" ? &skeleton_path
@@ -121,9 +126,19 @@ Character ReadSkeletoolCharacter(const std::string& path, const CharacterOptions
     if (!target) file.Fail("one of the keywords skeleton, mesh, skin, pose", tokens[0]);
     file.RequireTokens(&tokens, "a path after '" + keyword + "'");
     *target = (dir / std::string(tokens[0])).string();
+    entries.push_back({keyword, std::string(tokens[0]), file.line_number()});
   }
   if (skeleton_path.empty() || mesh_path.empty() || skin_path.empty())
     ThrowFileError(path, file.line_number(), "skeleton, mesh and skin entries");
+  // A file that is not there is this file's error, at the line that names it (the readers below
+  // would only name the missing file).
+  for (const Entry& entry : entries) {
+    std::error_code error;
+    if (!fs::is_regular_file(dir / entry.written, error))
+      ThrowFileError(path, entry.line,
+                     "a " + entry.keyword + " file that exists (relative to the .character file)",
+                     entry.written);
+  }
 
   Character character;
   character.source_path = path;

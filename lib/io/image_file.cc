@@ -23,4 +23,16 @@ void WriteImageAtomically(const std::string& path, const cv::Mat& image,
   WriteStringAtomically(path, std::string(encoded.begin(), encoded.end()));
 }
 
+cv::Mat ReadImageFile(const std::string& path, int flags, const std::string& what) {
+  cv::Mat image;
+  try {
+    image = cv::imread(path, flags);
+  } catch (const cv::Exception& e) {
+    throw Error(path + ": expected " + what +
+                " OpenCV can read, found an error: " + PrintableExcerpt(e.err, 120));
+  }
+  if (image.empty()) throw Error(path + ": expected " + what + " OpenCV can read");
+  return image;
+}
+
 }  // namespace deepcap

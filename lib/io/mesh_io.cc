@@ -106,8 +106,8 @@ Mesh ReadMeshWithAssimp(const std::string& path, const MeshReadOptions& options)
 
 Mesh ReadMesh(const std::string& path, const MeshReadOptions& options) {
   const std::string ext = LowerExtension(path);
-  if (ext == ".obj" || ext == ".ply") {
-    Mesh mesh = ext == ".obj" ? ReadObj(path) : ReadPly(path);
+  if (ext == ".obj" || ext == ".ply" || ext == ".off") {
+    Mesh mesh = ext == ".obj" ? ReadObj(path) : ext == ".ply" ? ReadPly(path) : ReadOff(path);
     ScaleVertices(options.scale, &mesh);
     return mesh;
   }

@@ -1,6 +1,7 @@
-// Mesh files. OBJ and PLY are read natively so vertex order and texture coordinates are kept
-// exactly (the Skeletool template is an OBJ); other formats (glTF, FBX, Collada, X, ...) go
-// through assimp, with all meshes of the scene merged in world coordinates.
+// Mesh files. OBJ, PLY and OFF are read natively so vertex order and texture coordinates are kept
+// exactly (the Skeletool template is an OBJ) and corrupt files are refused; other formats (glTF,
+// FBX, Collada, X, ...) go through assimp, with all meshes of the scene merged in world
+// coordinates.
 #pragma once
 
 #include <string>
@@ -22,7 +23,7 @@ constexpr double kMaxMeshCoordinate = 1e7;
 // (x, y, z)" for the first vertex that is not.
 void CheckMeshCoordinates(const std::string& source, const Mesh& mesh);
 
-// By extension, case-insensitive: .obj and .ply natively, anything else through assimp.
+// By extension, case-insensitive: .obj, .ply and .off natively, anything else through assimp.
 Mesh ReadMesh(const std::string& path, const MeshReadOptions& options = {});
 
 // OBJ: v (extra values such as colours ignored), vt, f with v, v/vt, v/vt/vn or v//vn corners,
@@ -37,6 +38,14 @@ Mesh ReadObj(const std::string& path);
 // elements are skipped. "comment TextureFile" names the texture. Errors name file and line (ascii
 // header and body) or byte offset (binary body).
 Mesh ReadPly(const std::string& path);
+// OFF (ASCII): an optional [ST][C][N]OFF keyword, then 'vertices faces [edges]', one vertex per
+// line (x y z, then nx ny nz with N, r g b [a] with C, s t with ST as per-vertex texcoords; only
+// positions and texcoords are kept), one face per line ('k i1 ... ik', 0-based indices, k >= 3,
+// optionally followed by an r g b [a] colour; polygons fan-triangulated), '#' comments. Strict:
+// counts must fit in the file and match its lines (nothing may follow the last face), indices
+// must be in range, values finite and coordinates within +-1e7. 4OFF, nOFF and binary OFF are
+// refused. Errors name file and line.
+Mesh ReadOff(const std::string& path);
 // All meshes of the scene placed by their nodes' world transforms (no skinning), triangulated,
 // with texcoords of channel 0 and the first material's diffuse texture.
 Mesh ReadMeshWithAssimp(const std::string& path, const MeshReadOptions& options = {});

@@ -3,6 +3,7 @@
 #include <Eigen/LU>  // determinant
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <opencv2/core.hpp>
 #include <set>
 
@@ -25,9 +26,17 @@ std::vector<std::string> ReadNames(const OpenCvYamlFile& file) {
   if (value->kind != OpenCvYamlValue::Kind::kList) {
     file.Fail(value->line, "'names' as a list of camera names", DescribeKind(value->kind));
   }
+  std::map<std::string, int> first_line;
   for (const OpenCvYamlScalar& item : value->list) {
     // EasyMocap writes names as strings ("01" quoted); unquoted words and numbers are names too.
     if (item.text.empty()) file.Fail(item.line, "camera names (non-empty strings) under 'names'");
+    // A name listed twice would make two cameras of one K_, dist_, R_ and T_.
+    const auto [at, fresh] = first_line.emplace(item.text, item.line);
+    if (!fresh)
+      file.Fail(item.line,
+                "each camera name once under 'names' (this one is on line " +
+                    std::to_string(at->second) + " already)",
+                item.text);
     names.push_back(item.text);
   }
   return names;

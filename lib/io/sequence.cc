@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text_file.h"
+#include "io/image_file.h"
 #include "io/json_util.h"
 #include "io/openpose.h"
 #include "io/skeletool_calibration.h"
@@ -243,16 +244,20 @@ std::string Sequence::KeypointsPath(int camera, int frame) const {
 cv::Mat Sequence::ReadImage(int camera, int frame) const {
   const std::string path = ImagePath(camera, frame);
   if (!fs::exists(path)) throw Error(path + ": expected an image, file not found");
-  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty()) throw Error(path + ": expected an image OpenCV can read");
+  cv::Mat image = ReadImageFile(path, cv::IMREAD_COLOR);
+  const Camera& c = rig_.cameras[camera];
+  // A frame of another size would put every projection at the wrong pixel.
+  if (c.width > 0 && c.height > 0 && (image.cols != c.width || image.rows != c.height))
+    throw Error(path + ": expected a " + std::to_string(c.width) + " x " +
+                std::to_string(c.height) + " image (camera " + c.name + "), found " +
+                std::to_string(image.cols) + " x " + std::to_string(image.rows));
   return image;
 }
 
 cv::Mat Sequence::ReadMask(int camera, int frame) const {
   const std::string path = MaskPath(camera, frame);
   if (!fs::exists(path)) throw Error(path + ": expected a mask image, file not found");
-  const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (gray.empty()) throw Error(path + ": expected a mask image OpenCV can read");
+  const cv::Mat gray = ReadImageFile(path, cv::IMREAD_GRAYSCALE, "a mask image");
   const Camera& c = rig_.cameras[camera];
   if (gray.cols != c.width || gray.rows != c.height)
     throw Error(path + ": expected a " + std::to_string(c.width) + " x " +

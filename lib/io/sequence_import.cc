@@ -75,8 +75,7 @@ void PlaceImage(const std::string& source, const std::string& target, bool copy)
     WriteStringAtomically(target, ReadFileToString(source));
     return;
   } else {
-    const cv::Mat image = cv::imread(source, cv::IMREAD_COLOR);
-    if (image.empty()) throw Error(source + ": expected an image OpenCV can read");
+    const cv::Mat image = ReadImageFile(source, cv::IMREAD_COLOR);
     WriteImageAtomically(target, image, {cv::IMWRITE_JPEG_QUALITY, 95});
     return;
   }
@@ -98,8 +97,7 @@ std::vector<PersonKeypoints> ReadDetections(const std::string& path) {
 }
 
 void WriteMask(const std::string& source, const std::string& target, const Camera& camera) {
-  const cv::Mat mask = cv::imread(source, cv::IMREAD_GRAYSCALE);
-  if (mask.empty()) throw Error(source + ": expected a mask image OpenCV can read");
+  const cv::Mat mask = ReadImageFile(source, cv::IMREAD_GRAYSCALE, "a mask image");
   if (mask.cols != camera.width || mask.rows != camera.height) {
     throw Error(source + ": expected a " + std::to_string(camera.width) + "x" +
                 std::to_string(camera.height) + " mask (camera " + camera.name + "), found " +
@@ -208,8 +206,7 @@ SequenceImportReport ImportSequence(const SequenceImportOptions& options, std::o
   // Image sizes: the calibration's, or the first image's when it has none.
   for (Camera& camera : selected.cameras) {
     const std::string& first = images[camera.name].by_frame.at(report.frames.front());
-    const cv::Mat image = cv::imread(first, cv::IMREAD_COLOR);
-    if (image.empty()) throw Error(first + ": expected an image OpenCV can read");
+    const cv::Mat image = ReadImageFile(first, cv::IMREAD_COLOR);
     if (camera.width == 0 || camera.height == 0) {
       camera.width = image.cols;
       camera.height = image.rows;

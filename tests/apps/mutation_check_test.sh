@@ -12,10 +12,6 @@ if [ ! -f "$shared/data/ddc/ddc.character" ]; then
   echo "skipped: ../shared absent"
   exit 0
 fi
-# Known gap, left out until fixed (issue 15 note): assimp's OFF and X parsers read negative or
-# overflowing face indices as valid ones without a word, so no check after import can see them;
-# the fix is a native OFF reader and a token check of .X files before assimp.
-skip="graph mesh (.off,assimp character"
 out=${MUTATION_CHECK_OUT:-${TMPDIR:-/tmp}/deepcap_mutation_check}
 python3 "$here/scripts/mutation_check.py" --quick --seed=15 --bin="$bin" --shared="$shared" \
-  --skip_readers="$skip" --out="$out"
+  --out="$out"

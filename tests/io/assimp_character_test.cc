@@ -343,14 +343,17 @@ std::string MutatedBcn(const std::string& name, const std::string& after, const 
 }
 
 // Mutation check: NaN or huge positions went through skinning into every posed mesh; a
-// SkinWeights count one short was read silently.
+// SkinWeights count one or two short, a negative face index and one of 2^32 + 1 were read
+// silently. The text check (io/x_text_check.h) names the line; a finite position beyond the mesh
+// range is refused after skinning.
 TEST(AssimpCharacterTest, RefusesCorruptBcnValues) {
   DEEPCAP_REQUIRE_FILE(BcnPath());
   const std::string nan_position =
       MutatedBcn("nan_position", "Mesh mesh_Torso {", "-0.256081;", "nan;");
   EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(nan_position); }),
-              HasSubstr(nan_position + ": expected vertex positions finite and within +-1e7, "
-                                       "found mesh "));
+              HasSubstr(nan_position +
+                        ":160: expected a vertex value (a finite single-precision number), found "
+                        "'nan'"));
   const std::string huge_position =
       MutatedBcn("huge_position", "Mesh mesh_Torso {", "-0.256081;", "1e30;");
   EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(huge_position); }),
@@ -358,7 +361,21 @@ TEST(AssimpCharacterTest, RefusesCorruptBcnValues) {
   const std::string short_count =
       MutatedBcn("short_count", "SkinWeights W-B_Finger3_Left", "   29;", "   28;");
   EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(short_count); }),
-              HasSubstr(short_count + ": expected"));
+              HasSubstr(short_count + ":7649: expected ';' after the last of the 28 vertex "
+                                      "indices the weight count gives, found ','"));
+  const std::string two_short =
+      MutatedBcn("two_short", "SkinWeights W-B_Finger3_Left", "   29;", "   27;");
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(two_short); }),
+              HasSubstr(two_short + ":7648: expected ';' after the last of the 27 vertex "
+                                    "indices the weight count gives, found ','"));
+  const std::string negative =
+      MutatedBcn("negative", "Mesh mesh_Torso {", "3;1,0,2;,", "3;1,-1,2;,");
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(negative); }),
+              HasSubstr(negative + ":1331: expected a vertex index in 0..1169, found '-1'"));
+  const std::string wrapped =
+      MutatedBcn("wrapped", "Mesh mesh_Torso {", "3;1,0,2;,", "3;4294967297,0,2;,");
+  EXPECT_THAT(ErrorOf([&] { ReadAssimpCharacter(wrapped); }),
+              HasSubstr(wrapped + ":1331: expected a vertex index in 0..1169, found '4294967297'"));
 }
 
 TEST(AssimpCharacterTest, ErrorsNameTheFile) {

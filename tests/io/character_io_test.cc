@@ -145,6 +145,33 @@ TEST_F(CharacterFileTest, BadCharacterFilesNameFileLineAndExpectation) {
   EXPECT_THROW(LoadCharacter(dir_ + "/missing.character"), Error);
 }
 
+// Mutation check: a .character naming a file that is not there was reported by the missing
+// file's name alone ("PATH: cannot open file for reading"), without the .character or its line.
+TEST_F(CharacterFileTest, MissingReferencedFileNamesTheCharacterLine) {
+  Write("here.skeleton", "not read: the mesh is missing first\n");
+  const std::string path = Write("d.character",
+                                 "skeletool character file v1.0\nskeleton\n  here.skeleton\n"
+                                 "mesh\n  gone.obj\nskin\n  here.skeleton\n");
+  try {
+    LoadCharacter(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ":5: expected a mesh file that exists (relative to the "
+                                           ".character file), found 'gone.obj'"));
+  }
+  const std::string far = Write("e.character",
+                                "skeletool character file v1.0\nskeleton\n  here.skeleton\n"
+                                "mesh\n  here.skeleton\nskin\n  here.skeleton\npose\n  " +
+                                    std::string(1000, '(') + "\n");
+  try {
+    LoadCharacter(far);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(far + ":9: expected a pose file that exists"));
+    EXPECT_LT(std::string(e.what()).size(), far.size() + 200u);  // the name is cut short
+  }
+}
+
 TEST_F(CharacterFileTest, SegmentationLabelsAndErrors) {
   const std::vector<double> r = ReadSegmentationRigidity(Write("s.txt", "0\n18\n9\n8\n"), 4);
   EXPECT_EQ(r, (std::vector<double>{10, 200, 15, 50}));

@@ -25,6 +25,7 @@
 #include "io/skeletool_motion.h"
 #include "io/skeletool_skeleton.h"
 #include "io/skeletool_skin.h"
+#include "io/x_text_check.h"
 #include "test_data.h"
 
 namespace deepcap {
@@ -68,6 +69,8 @@ TEST(FuzzSeeds, EverySeedIsAcceptedByItsReader) {
       {"bvh", [](auto p) { ReadBvh(p); }},
       {"obj", [](auto p) { ReadObj(p); }},
       {"ply", [](auto p) { ReadPly(p); }},
+      {"off", [](auto p) { ReadOff(p); }},
+      {"x_text", [&](auto p) { CheckXText(p, text(p)); }},
       {"retarget_map", [](auto p) { ReadRetargetMap(p); }},
       {"opencv_cameras", [](auto p) { ReadCameraPair(p); }},
   };
@@ -83,7 +86,7 @@ TEST(FuzzSeeds, EverySeedIsAcceptedByItsReader) {
       ++seeds;
     }
   }
-  EXPECT_GE(seeds, 17);
+  EXPECT_GE(seeds, 22);
 }
 
 // Inputs the fuzzers found (tests/fuzz/regressions/<target>/): each is now a one-line Error

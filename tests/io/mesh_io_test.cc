@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -358,6 +359,175 @@ TEST(PlyTest, BadInputNamesFileLineAndExpectation) {
               HasSubstr(short_binary + ": expected a vertex element (file ends early) at byte"));
 }
 
+// ---- OFF -------------------------------------------------------------------------------------
+
+std::string Shortest(double value) {
+  char buffer[32];
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
+}
+
+// `mesh` as OFF text, numbers in their shortest exact form.
+std::string OffText(const Mesh& mesh, const std::string& keyword = "OFF") {
+  std::string text = keyword + "\n" + std::to_string(mesh.NumVertices()) + " " +
+                     std::to_string(mesh.NumFaces()) + " 0\n";
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    text += Shortest(v.x()) + " " + Shortest(v.y()) + " " + Shortest(v.z()) + "\n";
+  for (const Eigen::Vector3i& f : mesh.faces)
+    text += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) +
+            "\n";
+  return text;
+}
+
+TEST(OffTest, RoundTripsExactly) {
+  const std::string dir = testing::TempDir("off_round_trip");
+  Mesh mesh = TexturedQuad("");
+  mesh.texcoords.clear();
+  mesh.face_texcoords.clear();
+  const std::string path = WriteText(dir, "quad.off", OffText(mesh));
+  ExpectSameMesh(ReadOff(path), mesh);
+  // Through the extension dispatch (upper case), with the scale option.
+  const std::string upper = WriteText(dir, "QUAD.OFF", OffText(mesh));
+  ExpectSameMesh(ReadMesh(upper), mesh);
+  MeshReadOptions options;
+  options.scale = 1000.0;
+  EXPECT_EQ(ReadMesh(upper, options).vertices[2], mesh.vertices[2] * 1000.0);
+  // The DDC graph mesh written as OFF reads back as the OBJ it came from.
+  const std::string graph = testing::DdcPath("ddc_graph.obj");
+  if (fs::exists(graph)) {
+    Mesh obj = ReadObj(graph);
+    obj.texcoords.clear();
+    obj.face_texcoords.clear();
+    obj.texture_path.clear();
+    ExpectSameMesh(ReadOff(WriteText(dir, "graph.off", OffText(obj))), obj);
+  }
+}
+
+TEST(OffTest, ReadsHeaderVariantsCommentsAndPolygons) {
+  const std::string dir = testing::TempDir("off_variants");
+  // assimp-testmodels' cube: six quads, fan-triangulated in corner order.
+  const std::string cube = testing::AssimpModelPath("OFF/Cube.off");
+  if (fs::exists(cube)) {
+    const Mesh mesh = ReadMesh(cube);
+    EXPECT_EQ(mesh.NumVertices(), 8);
+    ASSERT_EQ(mesh.NumFaces(), 12);
+    EXPECT_EQ(mesh.faces[0], Eigen::Vector3i(0, 1, 3));
+    EXPECT_EQ(mesh.faces[1], Eigen::Vector3i(0, 3, 2));
+    EXPECT_EQ(ReadOff(testing::AssimpModelPath("OFF/Wuson.off")).NumFaces(), 3732);
+  }
+  const std::string faces = "3 0 1 2\n4 0 1 2 3 255 0 0\n";  // the second with an RGB colour
+  const std::string commented = WriteText(dir, "commented.off",
+                                          "# made by hand\nOFF # keyword\n\n4 2 0\n"
+                                          "0 0 0\n1 0 0 # x\n1 1 0\n0 1 0\r\n" +
+                                              faces + "# the end\n");
+  const Mesh a = ReadOff(commented);
+  EXPECT_EQ(a.NumVertices(), 4);
+  ASSERT_EQ(a.NumFaces(), 3);
+  EXPECT_EQ(a.faces[2], Eigen::Vector3i(0, 2, 3));
+  EXPECT_FALSE(a.HasTexcoords());
+  // Counts on the keyword's line; no keyword at all; no edge count.
+  const std::string vertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  ExpectSameMesh(ReadOff(WriteText(dir, "oneline.off", "OFF 4 2 0\n" + vertices + faces)), a);
+  ExpectSameMesh(ReadOff(WriteText(dir, "bare.off", "4 2\n" + vertices + faces)), a);
+  // COFF (RGB or RGBA), NOFF, CNOFF: the extra values are read and checked, not kept.
+  ExpectSameMesh(ReadOff(WriteText(dir, "c.off",
+                                   "COFF\n4 2 0\n0 0 0 255 0 0\n1 0 0 0 255 0 255\n"
+                                   "1 1 0 0.5 0.5 0.5 1\n0 1 0 0 0 1\n" +
+                                       faces)),
+                 a);
+  ExpectSameMesh(ReadOff(WriteText(dir, "n.off",
+                                   "NOFF\n4 2 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n"
+                                   "0 1 0 0 0 1\n" +
+                                       faces)),
+                 a);
+  ExpectSameMesh(ReadOff(WriteText(dir, "cn.off",
+                                   "CNOFF\n4 2 0\n0 0 0 0 0 1 9 9 9\n1 0 0 0 0 1 9 9 9\n"
+                                   "1 1 0 0 0 1 9 9 9\n0 1 0 0 0 1 9 9 9 9\n" +
+                                       faces)),
+                 a);
+  // STOFF: per-vertex texcoords.
+  const Mesh st = ReadOff(WriteText(dir, "st.off",
+                                    "STOFF\n4 2 0\n0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n"
+                                    "0 1 0 0 0.25\n" +
+                                        faces));
+  ASSERT_EQ(st.texcoords.size(), 4u);
+  EXPECT_EQ(st.texcoords[3], Eigen::Vector2d(0.0, 0.25));
+  EXPECT_EQ(st.face_texcoords, st.faces);
+  EXPECT_NO_THROW(st.Validate("st.off"));
+}
+
+// Mutation check: assimp's OFF loader read -1, -2147483648, -inf and binary bytes in a face
+// index as vertex 0 without a word; a raised or lowered count could pass as well. Each is one
+// line naming the file and the line now.
+TEST(OffTest, BadInputNamesFileLineAndExpectation) {
+  const std::string dir = testing::TempDir("off_bad");
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string faces = "3 0 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n";
+  struct Case {
+    std::string name, text, error;
+  };
+  const std::vector<Case> cases = {
+      {"keyword", "4OFF\n4 4 0\n" + vertices + faces,
+       ":1: expected an OFF header ([ST][C][N]OFF) or the vertex and face counts, found '4OFF'"},
+      {"binary", "OFF BINARY\n", ":1: expected an ASCII OFF file (binary OFF is not read)"},
+      {"empty", "",
+       ":1: expected an OFF header ([ST][C][N]OFF) or the vertex and face counts "
+       "(file ends early)"},
+      {"counts", "OFF\n4\n" + vertices + faces,
+       ":2: expected the counts 'vertices faces edges', found '1 value'"},
+      {"negative_count", "OFF\n-4 4 0\n" + vertices + faces,
+       ":2: expected a vertex count (an integer in 0..2147483647), found '-4'"},
+      {"wrapping_count", "OFF\n4 4294967300 0\n" + vertices + faces,
+       ":2: expected a face count (an integer in 0..2147483647), found '4294967300'"},
+      {"huge_count", "OFF\n4 100000000 0\n" + vertices + faces,
+       ":2: expected vertex and face counts that fit in the file's 74 bytes, found '4 100000000'"},
+      {"no_faces", "OFF\n4 0 0\n" + vertices, ":2: expected a face count of at least 1, found '0'"},
+      {"short_vertex", "OFF\n4 4 0\n0 0 0\n1 0\n0 1 0\n0 0 1\n" + faces,
+       ":4: expected a vertex line with 3 values, found '2 values'"},
+      {"nan", "OFF\n4 4 0\n0 0 0\n1 nan 0\n0 1 0\n0 0 1\n" + faces,
+       ":4: expected a vertex value (a finite number), found 'nan'"},
+      {"far", "OFF\n4 4 0\n0 0 0\n1 -1e308 0\n0 1 0\n0 0 1\n" + faces,
+       ":4: expected vertex coordinates within +-1e7, found '1 -1e308 0'"},
+      {"minus_one", "OFF\n4 4 0\n" + vertices + "3 0 1 2\n3 0 -1 3\n3 0 2 3\n3 1 2 3\n",
+       ":8: expected a vertex index in 0..3, found '-1'"},
+      {"int_min", "OFF\n4 4 0\n" + vertices + "3 0 1 2\n3 0 1 3\n3 -2147483648 2 3\n3 1 2 3\n",
+       ":9: expected a vertex index in 0..3, found '-2147483648'"},
+      {"minus_inf", "OFF\n4 4 0\n" + vertices + "3 -inf 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n",
+       ":7: expected a vertex index in 0..3, found '-inf'"},
+      {"binary_bytes", "OFF\n4 4 0\n" + vertices + "3 0 1 2\n3 0 \x01\x02\x03 3\n3 0 2 3\n",
+       ":8: expected a vertex index in 0..3, found '\\x01\\x02\\x03'"},
+      {"index_count", "OFF\n4 4 0\n" + vertices + "3 0 1 2\n3 0 1 4\n3 0 2 3\n3 1 2 3\n",
+       ":8: expected a vertex index in 0..3, found '4'"},
+      {"two_corners", "OFF\n4 4 0\n" + vertices + "2 0 1\n" + faces,
+       ":7: expected a face with at least 3 corners, found '2'"},
+      {"raised_corners", "OFF\n4 4 0\n" + vertices + "4 0 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n",
+       ":7: expected a face line with 4 vertex indices (then optionally 3 or 4 colour values), "
+       "found '3 values after the corner count'"},
+      {"corner_count", "OFF\n4 4 0\n" + vertices + "x 0 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n",
+       ":7: expected a face corner count (a non-negative integer), found 'x'"},
+      {"raised_faces", "OFF\n4 5 0\n" + vertices + faces,
+       ":11: expected face 4 of 5 faces (file ends early)"},
+      {"lowered_faces", "OFF\n4 3 0\n" + vertices + faces,
+       ":10: expected the end of the file after the 3 faces the header counts, found '3'"},
+      {"raised_vertices", "OFF\n5 4 0\n" + vertices + faces,
+       ":7: expected a vertex line with 3 values, found '4 values'"},
+      {"lowered_vertices", "OFF\n3 4 0\n0 0 0\n1 0 0\n0 1 0\n0.5 0 1\n" + faces,
+       ":6: expected a face corner count (a non-negative integer), found '0.5'"},
+      {"truncated", "OFF\n4 4 0\n" + vertices + "3 0 1 2\n3 0 1 3\n3 0 2 3\n3 1",
+       ":10: expected a face line with 3 vertex indices (then optionally 3 or 4 colour values), "
+       "found '1 value after the corner count'"},
+      {"cut_counts", "OFF\n4 4 0\n" + vertices + "3 0 1 2\n3 0 1 3\n3 0",
+       ":2: expected vertex and face counts that fit in the file's 53 bytes, found '4 4'"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = WriteText(dir, c.name + ".off", c.text);
+    EXPECT_THAT(ErrorOf([&] { ReadOff(path); }), HasSubstr(path + c.error)) << c.name;
+  }
+  // The edges of the coordinate range are valid.
+  const std::string edge =
+      WriteText(dir, "edge.off", "OFF\n4 4 0\n0 0 0\n1e7 0 0\n0 -1e7 0\n0 0 1\n" + faces);
+  EXPECT_EQ(ReadOff(edge).NumFaces(), 4);
+}
+
 // ---- assimp and dispatch ---------------------------------------------------------------------
 
 TEST(AssimpMeshTest, ReadsOtherFormats) {
@@ -443,7 +613,7 @@ TEST(AssimpMeshTest, RefusesNonFiniteOrAbsurdCoordinates) {
 
 TEST(MeshIoTest, MissingOrNonMeshFilesNameTheFile) {
   const std::string dir = testing::TempDir("mesh_missing");
-  for (const std::string name : {"none.obj", "none.ply", "none.fbx"}) {
+  for (const std::string name : {"none.obj", "none.ply", "none.off", "none.fbx"}) {
     const std::string path = dir + "/" + name;
     EXPECT_THAT(ErrorOf([&] { ReadMesh(path); }), HasSubstr(path + ": cannot open file"));
   }

@@ -186,6 +186,13 @@ TEST(OpenCvCamerasTest, MissingKeysNameFileAndKey) {
   const std::string no_names_e = Write(dir + "/no_names_e.yml", text);
   EXPECT_THAT(error_of(no_names, no_names_e), HasSubstr(no_names + ": expected key 'names'"));
   EXPECT_EQ(error_of(no_names, extri), "no error");  // names from extri.yml
+  // Mutation check: a name listed twice gave two identical cameras.
+  text = kIntri;
+  text.replace(text.find("  - \"01\"\n"), 9, "  - \"01\"\n  - cam_b\n  - \"01\"\n");
+  const std::string twice = Write(dir + "/twice.yml", text);
+  EXPECT_THAT(error_of(twice, extri),
+              HasSubstr(twice + ":6: expected each camera name once under 'names' (this one is on "
+                                "line 4 already), found '01'"));
   const std::string garbage = Write(dir + "/garbage.yml", "%YAML:1.0\n---\nK_01: [1, 2\n");
   EXPECT_THAT(error_of(garbage, extri), HasSubstr(garbage));
   EXPECT_THAT(error_of(dir + "/absent.yml", extri), HasSubstr(dir + "/absent.yml"));

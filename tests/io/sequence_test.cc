@@ -413,6 +413,18 @@ TEST(SequenceTest, MissingFilesAreNamed) {
   ASSERT_TRUE(cv::imwrite(mask, cv::Mat(10, 10, CV_8U, cv::Scalar(255))));
   EXPECT_THAT(ErrorOf([&] { sequence.ReadMask(1, 4); }),
               HasSubstr(mask + ": expected a 64 x 48 mask (camera cam01), found 10 x 10"));
+  // Images of another size than the camera's; a header claiming a huge image, which OpenCV
+  // refuses with an exception that named no file.
+  const std::string image = dir + "/images/cam00/000003.jpg";
+  ASSERT_TRUE(cv::imwrite(image, cv::Mat(10, 12, CV_8UC3, cv::Scalar(0, 0, 255))));
+  EXPECT_THAT(ErrorOf([&] { sequence.ReadImage(0, 3); }),
+              HasSubstr(image + ": expected a 64 x 48 image (camera cam00), found 12 x 10"));
+  WriteText(image, "P5\n100000 100000\n255\n");
+  EXPECT_THAT(ErrorOf([&] { sequence.ReadImage(0, 3); }),
+              HasSubstr(image + ": expected an image OpenCV can read, found an error: "));
+  WriteText(mask, "P5\n100000 100000\n255\n");
+  EXPECT_THAT(ErrorOf([&] { sequence.ReadMask(1, 4); }),
+              HasSubstr(mask + ": expected a mask image OpenCV can read, found an error: "));
   WriteText(keypoints, "{\"people\": [{\"pose_keypoints_2d\": [1, 2]}]}");
   EXPECT_THAT(ErrorOf([&] { sequence.ReadLandmarkDetections(0, 3, TestLandmarks()); }),
               HasSubstr(keypoints));
