@@ -32,6 +32,12 @@ find_package(OpenMP REQUIRED)  # to cap the OpenMP threads of SuiteSparse and Op
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Torch REQUIRED)  # lib/learn only: each translation unit with torch is slow to build
+# The headers of Gloo, the backend of LibTorch's c10d (lib/learn/distributed.cc: data-parallel
+# training); libtorch_cpu has the backend itself, Debian's libtorch-dev lacks the headers.
+find_path(GLOO_INCLUDE_DIR gloo/config.h)
+if(NOT GLOO_INCLUDE_DIR)
+  message(FATAL_ERROR "gloo/config.h not found: install libgloo-dev (scripts/setup.sh does)")
+endif()
 
 # Where the shared data lives (../shared from the project root); tests skip when absent.
 set(DEEPCAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder")

@@ -7,13 +7,18 @@
 // (lib/learn/defnet_training.h) with weak multi-view supervision: progress with ETA and the loss
 // per term; RUN/run.json, log.csv, loss.png, checkpoints; started again with the same flags, a
 // killed run resumes exactly.
+// Data-parallel over processes and machines when the environment names a group (torchrun's RANK,
+// WORLD_SIZE, MASTER_ADDR, MASTER_PORT, or SLURM's SLURM_PROCID, SLURM_NTASKS; see
+// lib/learn/distributed.h): --batch is each process's share.
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "apps/commands.h"
 #include "core/atomic_file.h"
 #include "core/string_list.h"
 #include "learn/defnet_training.h"
+#include "learn/distributed.h"
 #include "learn/posenet_training.h"
 
 DEFINE_string(net, "posenet", "the network to train: posenet, or defnet (with --posenet)");
@@ -78,6 +83,18 @@ void ParseCropJitter(double* zoom, double* shift) {
   }
 }
 
+// This process's group from the environment (one process without the variables); --threads=0
+// then means the group's default threads per process.
+std::unique_ptr<Distributed> JoinGroup(int* threads) {
+  const DistributedEnvironment environment = ReadDistributedEnvironment();
+  if (environment.size == 1) return std::make_unique<Distributed>();
+  if (*threads == 0) *threads = environment.threads;
+  std::cerr << "train: rank " << environment.rank << " of " << environment.size << " (from "
+            << environment.source << "), " << *threads << " threads, group at "
+            << environment.master_addr << ":" << environment.master_port << "\n";
+  return std::make_unique<Distributed>(environment);
+}
+
 int RunTrainDefNet() {
   DefNetTrainingOptions options;
   options.posenet = FLAGS_posenet;
@@ -107,13 +124,18 @@ int RunTrainDefNet() {
   options.device = FLAGS_device;
   options.stop_after = FLAGS_stop_after;
   if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
-  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
+  const std::unique_ptr<Distributed> group = JoinGroup(&options.threads);
+  options.distributed = group.get();
+  // Before minutes of work; by rank 0 alone, which writes the folder (and whose temporaries the
+  // others must not take for stale ones).
+  if (!options.out.empty() && group->main()) CheckOutputFolder(options.out);
   if (!TrainDefNet(options, std::cerr)) {
     std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);
     return 0;
   }
-  std::printf("train: %d iterations, model in %s/defnet.pt\n", options.iterations,
-              options.out.c_str());
+  if (group->main())
+    std::printf("train: %d iterations, model in %s/defnet.pt\n", options.iterations,
+                options.out.c_str());
   return 0;
 }
 
@@ -148,13 +170,18 @@ int RunTrain() {
   options.init = FLAGS_init;
   options.mean_pose_frames = FLAGS_mean_pose_frames;
   if (options.checkpoint_every < 1) throw Error("--checkpoint_every: expected at least 1");
-  if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
+  const std::unique_ptr<Distributed> group = JoinGroup(&options.threads);
+  options.distributed = group.get();
+  // Before minutes of work; by rank 0 alone, which writes the folder (and whose temporaries the
+  // others must not take for stale ones).
+  if (!options.out.empty() && group->main()) CheckOutputFolder(options.out);
   if (!TrainPoseNet(options, std::cerr)) {
     std::printf("train: stopped after %d iterations; rerun to resume\n", FLAGS_stop_after);
     return 0;
   }
-  std::printf("train: %d iterations, model in %s/posenet.pt\n", options.iterations,
-              options.out.c_str());
+  if (group->main())
+    std::printf("train: %d iterations, model in %s/posenet.pt\n", options.iterations,
+                options.out.c_str());
   return 0;
 }
 

@@ -12,7 +12,7 @@ packages=(
   build-essential cmake
   libceres-dev libeigen3-dev libopencv-dev libsuitesparse-dev libassimp-dev
   libgflags-dev libgoogle-glog-dev libtorch-dev libgtest-dev libgmock-dev libbenchmark-dev
-  nlohmann-json3-dev libopenblas0-openmp assimp-testmodels python3 mate-backgrounds
+  nlohmann-json3-dev libopenblas0-openmp assimp-testmodels python3 mate-backgrounds libgloo-dev
 )
 [ "${1:-}" = --sanitized ] && packages+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 

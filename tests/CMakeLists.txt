@@ -27,6 +27,9 @@ deepcap_layer_tests(synth synth)
 deepcap_layer_tests(solve solve deepcap_synth deepcap_eval OpenMP::OpenMP_CXX)
 deepcap_layer_tests(eval eval deepcap_synth)
 deepcap_layer_tests(learn learn deepcap_synth)
+# The data-parallel tests (tests/learn/data_parallel_test.cc) start `deepcap train` processes.
+target_compile_definitions(learn_tests PRIVATE DEEPCAP_BINARY="$<TARGET_FILE:deepcap>")
+add_dependencies(learn_tests deepcap)
 
 add_subdirectory(benchmarks)
 

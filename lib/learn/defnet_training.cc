@@ -23,6 +23,7 @@
 #include "learn/crop.h"
 #include "learn/crop_cache.h"
 #include "learn/crop_poses.h"
+#include "learn/data_parallel.h"
 #include "learn/defnet.h"
 #include "learn/energy_bridge.h"
 #include "learn/learning_rate.h"
@@ -40,7 +41,7 @@ using Clock = std::chrono::steady_clock;
 
 // Options added later are recorded only when they differ from their defaults, so runs made
 // before them still resume.
-nlohmann::json OptionsToJson(const DefNetTrainingOptions& o) {
+nlohmann::json OptionsToJson(const DefNetTrainingOptions& o, int world_size) {
   nlohmann::json j = {{"posenet", o.posenet},
                       {"dataset", o.dataset},
                       {"cameras", o.cameras},
@@ -62,6 +63,7 @@ nlohmann::json OptionsToJson(const DefNetTrainingOptions& o) {
                       {"seed", o.seed},
                       {"checkpoint_every", o.checkpoint_every}};
   if (o.posenet_on_augmented_crops) j["posenet_on_augmented_crops"] = true;
+  if (world_size > 1) j["world_size"] = world_size;
   return j;
 }
 
@@ -102,6 +104,12 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   CheckOptions(options);
   const int threads = StartTrainingThreads(options.threads);
   const torch::Device device(options.device);
+  const Distributed one_process;
+  const Distributed& group = options.distributed ? *options.distributed : one_process;
+  const int ranks = group.size();
+  // Rank 0 alone prepares the run folder and reports; the others wait for it, then read it.
+  std::ostream discard(nullptr);
+  std::ostream& report = group.main() ? progress : discard;
 
   const Sequence sequence = Sequence::Open(options.dataset, SplitList(options.cameras));
   const Character character = LoadSequenceCharacter(sequence);
@@ -109,10 +117,11 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   PoseNetRun posenet = OpenPoseNetRun(options.posenet, character.skeleton);
   const nlohmann::json& posenet_options = posenet_record.at("options");
   if (posenet.checkpoint_iteration >= 0)
-    progress << "train: " << options.posenet << " has no posenet.pt yet; its checkpoint at "
-             << "iteration " << posenet.checkpoint_iteration << " poses DefNet's samples\n";
+    report << "train: " << options.posenet << " has no posenet.pt yet; its checkpoint at "
+           << "iteration " << posenet.checkpoint_iteration << " poses DefNet's samples\n";
   const std::vector<int> frames = SelectSequenceFrames(sequence, options.frames);
 
+  if (!group.main()) WaitForRunFolder(group, options.out);
   std::filesystem::create_directories(options.out);
   const std::string run_path = options.out + "/run.json", graph_path = options.out + "/graph.json";
   const std::string checkpoint = options.out + "/checkpoint.pt";
@@ -125,15 +134,16 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
                         {"input", posenet.input},
                         {"crop_margin", posenet.crop_margin},
                         {"translation_unit_mm", kDefNetTranslationUnitMm},
-                        {"options", OptionsToJson(options)}};
+                        {"options", OptionsToJson(options, ranks)}};
   const bool fresh = CheckRunRecord(options.out, run["options"]);
   // A finished run (its model and a log of every iteration) has nothing left to do: return
   // before the minutes of preparing its data.
   if (!fresh && std::filesystem::exists(options.out + "/defnet.pt") &&
       ReadLogRows(options.out + "/log.csv", options.iterations).size() ==
           static_cast<size_t>(options.iterations)) {
-    progress << "train: " << options.out << " is complete (" << options.iterations
-             << " iterations)\n";
+    report << "train: " << options.out << " is complete (" << options.iterations
+           << " iterations)\n";
+    if (group.main()) group.Barrier();  // the others find it complete too
     return true;
   }
   // The graph: the run's own copy once written, so outputs and graph always belong together.
@@ -147,7 +157,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
                                            character.vertex_rigidity, 0,
                                            LandmarkRestPositions(character));
   }
-  if (!std::filesystem::exists(graph_path)) WriteEmbeddedGraph(graph_path, graph);
+  if (!std::filesystem::exists(graph_path) && group.main()) WriteEmbeddedGraph(graph_path, graph);
   const int nodes = graph.NumNodes();
   run["num_nodes"] = nodes;
 
@@ -155,15 +165,15 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   std::vector<FrameObservations> observations;
   for (int frame : frames)
     observations.push_back(ReadFrameObservations(sequence, frame, character.landmarks));
-  LinkCropCache(options.posenet, options.out);
+  if (group.main()) LinkCropCache(options.posenet, options.out);
   const CropCache cache =
       BuildCropCache(sequence, frames, observations, posenet.input, posenet.crop_margin,
-                     options.out, progress, options.use_masks);
+                     options.out, report, options.use_masks);
   if (cache.valid.empty()) throw Error(options.dataset + ": no training crop has detections");
   const std::vector<CropPose> poses =
       PoseNetCropPoses(options.posenet, character, sequence.rig(), cache, observations,
-                       options.device, options.out + "/posenet_poses.bin", progress);
-  const SilhouetteCache silhouettes(sequence, frames, options.silhouette_scale, progress);
+                       options.device, options.out + "/posenet_poses.bin", report);
+  const SilhouetteCache silhouettes(sequence, frames, options.silhouette_scale, report);
   const Rig& rig = silhouettes.rig();
   const double s = options.silhouette_scale;
   std::vector<FrameObservations> scaled(observations.size());
@@ -178,7 +188,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
 
   torch::manual_seed(options.seed);
   DefNet net(ParseResNetDepth(posenet_options.at("backbone")), posenet_options.at("width"), nodes);
-  if (fresh && options.init_from_posenet && options.init_run.empty()) {
+  if (fresh && group.main() && options.init_from_posenet && options.init_run.empty()) {
     torch::NoGradGuard no_grad;
     const auto from = posenet.net->backbone()->named_parameters(true);
     for (auto& p : net->backbone()->named_parameters(true)) p.value().copy_(from[p.key()]);
@@ -186,7 +196,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     for (auto& b : net->backbone()->named_buffers(true)) b.value().copy_(from_buffers[b.key()]);
     progress << "train: DefNet's backbone starts from " << options.posenet << "\n";
   }
-  if (fresh && !options.init_run.empty()) {
+  if (fresh && group.main() && !options.init_run.empty()) {
     try {
       LoadRunWeights(options.init_run, "defnet.pt", *net);
     } catch (const c10::Error& e) {
@@ -195,7 +205,8 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     }
     progress << "train: starting from the weights of " << options.init_run << "\n";
   }
-  if (fresh) WriteJsonFile(run_path, run);
+  if (fresh && group.main()) WriteJsonFile(run_path, run);
+  if (group.main()) group.Barrier();  // the folder is ready: the others read it now
   if (options.posenet_on_augmented_crops) {
     posenet.net->to(device);
   } else {
@@ -234,16 +245,19 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   int start = 0;
   if (!fresh) {
     start = LoadTrainingCheckpoint(checkpoint, *net, optimiser, &rng);
-    progress << "train: resuming " << options.out << " at iteration " << start << "\n";
+    report << "train: resuming " << options.out << " at iteration " << start << "\n";
   }
+  if (ranks > 1) StartDataParallel(group, options.out, start, *net, net->backbone(), report);
   const std::string log_path = options.out + "/log.csv";
   std::vector<std::string> log_rows = ReadLogRows(log_path, start);
   // The log first (see PoseNet's training): a kill between the two loses no rows.
   auto save = [&](int iteration) {
+    if (!group.main()) return;
     WriteLogAndPlot(log_path,
-                    "iteration,loss_total,silhouette,keypoint_graph,arap,lr,seconds,data_s,"
-                    "network_s,bridge_s",
-                    log_rows, options.out + "/loss.png", /*timing_columns=*/4);
+                    std::string("iteration,loss_total,silhouette,keypoint_graph,arap,lr,seconds,"
+                                "data_s,network_s,bridge_s") +
+                        (ranks > 1 ? ",allreduce_s" : ""),
+                    log_rows, options.out + "/loss.png", /*timing_columns=*/ranks > 1 ? 5 : 4);
     SaveTrainingCheckpoint(checkpoint, *net, optimiser, iteration, rng);
   };
 
@@ -261,10 +275,16 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   for (int iteration = start; iteration < options.iterations; ++iteration) {
     if (options.stop_after >= 0 && done == options.stop_after) return false;
     const auto step_start = Clock::now();
+    const double collective_start = group.CollectiveSeconds();
     std::vector<torch::Tensor> images;
-    for (int b = 0; b < batch; ++b) {
-      items[b] = cache.valid[pick(rng)];
-      std::mt19937 sample_rng(static_cast<uint32_t>(rng()));
+    for (int combined = 0; combined < ranks * batch; ++combined) {
+      // Every process draws the whole combined batch, as one process would; each keeps its slice.
+      const int item = cache.valid[pick(rng)];
+      const uint32_t sample_seed = static_cast<uint32_t>(rng());
+      if (combined / batch != group.rank()) continue;
+      const int b = combined % batch;
+      items[b] = item;
+      std::mt19937 sample_rng(sample_seed);
       images.push_back(CropToInput(
           AugmentCrop(cache.Crop(items[b]), options.augment,
                       {options.crop_scale_jitter, options.crop_shift_jitter}, &sample_rng)));
@@ -325,35 +345,47 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     BridgeResult result;
     const torch::Tensor loss = EnergyLoss(outputs, samples, bridge, &pool, &result);
     const double bridge_seconds = SecondsSince(mark);
+    const int failed = ReportFailedSamples(result.evaluation.errors, iteration, report);
     mark = Clock::now();
-    loss.backward();
+    // The combined batch's loss and terms: sums over the processes' evaluated samples.
+    StepTotals totals = {static_cast<double>(batch - failed), result.evaluation.costs.sum(),
+                         result.evaluation.term_costs.colwise().sum()};
+    if (ranks > 1) {
+      DataParallelBackward(group, &totals, loss, *net);
+    } else {
+      loss.backward();
+    }
     optimiser.step();
     network_seconds += SecondsSince(mark);
     const double seconds = SecondsSince(step_start);
-    const int failed = ReportFailedSamples(result.evaluation.errors, iteration, progress);
-    const Eigen::VectorXd per_term =
-        result.evaluation.term_costs.colwise().sum() / std::max(1, batch - failed);
+    const double collective_seconds = group.CollectiveSeconds() - collective_start;
+    network_seconds -= collective_seconds;  // the batch norms' collectives among them
+    const double loss_value = ranks > 1 ? totals.Loss() : loss.item<double>();
+    const Eigen::VectorXd per_term = totals.terms / std::max(1.0, totals.evaluated);
     char row[320];
     std::snprintf(row, sizeof(row), "%d,%.9g,%.9g,%.9g,%.9g,%g,%.4f,%.4f,%.4f,%.4f", iteration,
-                  loss.item<double>(), per_term[0], per_term[1], per_term[2], lr, seconds,
-                  data_seconds, network_seconds, bridge_seconds);
-    log_rows.push_back(row);
+                  loss_value, per_term[0], per_term[1], per_term[2], lr, seconds, data_seconds,
+                  network_seconds, bridge_seconds);
+    std::string line = row;
+    if (ranks > 1) {
+      std::snprintf(row, sizeof(row), ",%.4f", collective_seconds);
+      line += row;
+    }
+    log_rows.push_back(line);
     ++done;
     const double elapsed = SecondsSince(began);
     const int left = options.iterations - iteration - 1;
     if (done == 1 || left == 0 || done % 10 == 0) {
-      progress << "train: " << iteration + 1 << "/" << options.iterations << " loss "
-               << loss.item<double>() << " (silhouette " << per_term[0] << ", keypoint graph "
-               << per_term[1] << ", arap " << per_term[2] << "), " << batch * done / elapsed
-               << " images/s (data " << static_cast<int>(1000 * data_seconds) << " ms, network "
-               << static_cast<int>(1000 * network_seconds) << " ms, bridge "
-               << static_cast<int>(1000 * bridge_seconds) << " ms), ETA "
-               << static_cast<int>(elapsed / done * left) << " s\n";
+      report << "train: " << iteration + 1 << "/" << options.iterations << " loss " << loss_value
+             << " (silhouette " << per_term[0] << ", keypoint graph " << per_term[1] << ", arap "
+             << per_term[2] << "), " << ranks * batch * done / elapsed << " images/s"
+             << StepTimes(data_seconds, network_seconds, bridge_seconds, collective_seconds, ranks)
+             << ", ETA " << static_cast<int>(elapsed / done * left) << " s\n";
     }
     if ((iteration + 1) % options.checkpoint_every == 0 || left == 0) save(iteration + 1);
   }
   net->to(torch::kCPU);
-  SaveFinalModel(options.out + "/defnet.pt", *net);
+  if (group.main()) SaveFinalModel(options.out + "/defnet.pt", *net);
   return true;
 }
 

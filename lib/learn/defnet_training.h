@@ -12,6 +12,10 @@
 //   loss.png, checkpoint.pt and the final defnet.pt; a killed run resumes exactly.
 // DefNet takes PoseNet's backbone, width, crop size and margin (the two share a crop at test
 // time), and by default starts its backbone from PoseNet's trained one.
+// Data-parallel (`distributed`) as PoseNet's training: each process its slice of the combined
+// batch, batch norms and gradients over all processes, rank 0 preparing the run folder (graph,
+// crop cache, PoseNet's poses, run.json) and writing the logs and checkpoints; run.json records
+// "world_size", timing.csv adds allreduce_s.
 // This header keeps torch out of its includes.
 #pragma once
 
@@ -20,6 +24,8 @@
 #include <string>
 
 namespace deepcap {
+
+class Distributed;
 
 struct DefNetTrainingOptions {
   std::string posenet;  // RUN_P, a trained PoseNet run (frozen)
@@ -54,6 +60,8 @@ struct DefNetTrainingOptions {
   int checkpoint_every = 200;
   std::string device = "cpu";
   int stop_after = -1;  // testing
+  // This process's group of a data-parallel run; null: one process.
+  const Distributed* distributed = nullptr;
 };
 
 // Trains (or resumes) the run; false when stopped by stop_after.

@@ -14,6 +14,13 @@
 // weights loaded.
 // Started again with the same options, a killed run resumes from its last checkpoint and
 // continues exactly as an uninterrupted run (same samples, same losses).
+// Data-parallel (`distributed`, learn/distributed.h): each of N processes takes its slice of the
+// combined batch of N * batch samples that one process would draw from the seed, the batch
+// norms and the gradients are averaged over the processes, and the run steps as one process
+// with batch N * batch. Rank 0 prepares the run folder (crop cache, run.json) and alone writes
+// the logs, the plot and the checkpoints; the others read the folder (a file system every
+// process shares), load rank 0's checkpoint to resume, and take rank 0's weights at the start.
+// run.json records "world_size"; timing.csv then has data_s, network_s, bridge_s, allreduce_s.
 // This header keeps torch out of its includes.
 #pragma once
 
@@ -23,6 +30,8 @@
 #include <vector>
 
 namespace deepcap {
+
+class Distributed;
 
 struct PoseNetTrainingOptions {
   std::string dataset;  // a sequence folder (io/sequence.h)
@@ -56,6 +65,8 @@ struct PoseNetTrainingOptions {
   // adaptation of learn/posenet_adaptation.h. Its backbone, width and outputs must match.
   std::string init_run;
   int stop_after = -1;  // testing: stop after this many iterations of this call
+  // This process's group of a data-parallel run; null: one process.
+  const Distributed* distributed = nullptr;
 };
 
 // Trains (or resumes) the run; progress with ETA and the loss per term go to `progress`.

@@ -4,6 +4,7 @@
 #include <torch/nn/init.h>
 
 #include "core/error.h"
+#include "learn/sync_batch_norm.h"
 
 namespace deepcap {
 namespace {
@@ -19,7 +20,8 @@ nn::Conv2d Conv(int in, int out, int kernel, int stride) {
 // projection shortcut when the shape changes.
 class BlockImpl final : public nn::Module {
  public:
-  BlockImpl(int in, int planes, int stride, bool bottleneck) : bottleneck_(bottleneck) {
+  BlockImpl(int in, int planes, int stride, bool bottleneck, std::shared_ptr<ProcessSum> sync)
+      : bottleneck_(bottleneck), sync_(std::move(sync)) {
     const int out = bottleneck ? 4 * planes : planes;
     if (bottleneck) {
       conv1 = register_module("conv1", Conv(in, planes, 1, 1));
@@ -39,10 +41,15 @@ class BlockImpl final : public nn::Module {
   }
 
   torch::Tensor forward(torch::Tensor x) {
-    torch::Tensor y = torch::relu(bn1(conv1(x)));
-    y = bn2(conv2(y));
-    if (bottleneck_) y = bn3(conv3(torch::relu(y)));
-    return torch::relu(y + (downsample ? downsample->forward(x) : x));
+    torch::Tensor y = torch::relu(SyncBatchNorm(*bn1, conv1(x), *sync_));
+    y = SyncBatchNorm(*bn2, conv2(y), *sync_);
+    if (bottleneck_) y = SyncBatchNorm(*bn3, conv3(torch::relu(y)), *sync_);
+    torch::Tensor shortcut = x;
+    if (downsample) {
+      shortcut = SyncBatchNorm(*downsample->ptr(1)->as<nn::BatchNorm2dImpl>(),
+                               downsample->ptr(0)->as<nn::Conv2dImpl>()->forward(x), *sync_);
+    }
+    return torch::relu(y + shortcut);
   }
 
   nn::Conv2d conv1{nullptr}, conv2{nullptr}, conv3{nullptr};
@@ -51,6 +58,7 @@ class BlockImpl final : public nn::Module {
 
  private:
   bool bottleneck_;
+  std::shared_ptr<ProcessSum> sync_;  // the ResNet's (empty: per-process statistics)
 };
 TORCH_MODULE(Block);
 
@@ -63,7 +71,8 @@ ResNetDepth ParseResNetDepth(const std::string& name) {
   throw Error("expected a backbone resnet18, resnet34 or resnet50, found '" + name + "'");
 }
 
-ResNetImpl::ResNetImpl(ResNetDepth depth, int width, int in_channels) {
+ResNetImpl::ResNetImpl(ResNetDepth depth, int width, int in_channels)
+    : sync_(std::make_shared<ProcessSum>()) {
   if (width < 1 || in_channels < 1) throw Error("ResNet: expected a positive width and channels");
   const bool bottleneck = depth == ResNetDepth::k50;
   const int blocks[3][4] = {{2, 2, 2, 2}, {3, 4, 6, 3}, {3, 4, 6, 3}};
@@ -76,7 +85,7 @@ ResNetImpl::ResNetImpl(ResNetDepth depth, int width, int in_channels) {
   for (int l = 0; l < 4; ++l) {
     const int planes = width << l;
     for (int b = 0; b < counts[l]; ++b) {
-      layers_[l]->push_back(Block(in, planes, b == 0 && l > 0 ? 2 : 1, bottleneck));
+      layers_[l]->push_back(Block(in, planes, b == 0 && l > 0 ? 2 : 1, bottleneck, sync_));
       in = bottleneck ? 4 * planes : planes;
     }
     register_module("layer" + std::to_string(l + 1), layers_[l]);
@@ -93,10 +102,12 @@ ResNetImpl::ResNetImpl(ResNetDepth depth, int width, int in_channels) {
 }
 
 torch::Tensor ResNetImpl::forward(torch::Tensor images) {
-  torch::Tensor x = torch::relu(bn1_(conv1_(images)));
+  torch::Tensor x = torch::relu(SyncBatchNorm(*bn1_, conv1_(images), *sync_));
   x = torch::max_pool2d(x, 3, 2, 1);
   for (auto& layer : layers_) x = layer->forward(x);
   return torch::adaptive_avg_pool2d(x, {1, 1}).flatten(1);
 }
+
+void ResNetImpl::SynchroniseBatchNorm(ProcessSum sum) { *sync_ = std::move(sum); }
 
 }  // namespace deepcap

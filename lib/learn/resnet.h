@@ -3,6 +3,8 @@
 // initialisation, torchvision's layer names and shapes (so a state dict saved from torchvision
 // loads). The classifier is left out: forward() returns the globally pooled features [B, C].
 // `width` scales every layer's channels (64 in the paper's networks; small in tests).
+// In a data-parallel run, SynchroniseBatchNorm makes every batch norm use the statistics of all
+// processes' batches (learn/sync_batch_norm.h).
 #pragma once
 
 #include <torch/nn/module.h>
@@ -11,7 +13,10 @@
 #include <torch/nn/modules/conv.h>
 #include <torch/nn/pimpl.h>
 
+#include <memory>
 #include <string>
+
+#include "learn/sync_batch_norm.h"
 
 namespace deepcap {
 
@@ -25,12 +30,16 @@ class ResNetImpl final : public torch::nn::Module {
   explicit ResNetImpl(ResNetDepth depth, int width = 64, int in_channels = 3);
   torch::Tensor forward(torch::Tensor images);  // [B, in_channels, H, W] -> [B, features()]
   int features() const { return features_; }
+  // Training-mode batch norms over the processes whose statistics `sum` adds (an empty function:
+  // this process's batch alone, the default). `sum` is kept and called from forward and backward.
+  void SynchroniseBatchNorm(ProcessSum sum);
 
  private:
   torch::nn::Conv2d conv1_{nullptr};
   torch::nn::BatchNorm2d bn1_{nullptr};
   torch::nn::Sequential layers_[4];
   int features_ = 0;
+  std::shared_ptr<ProcessSum> sync_;  // shared with the blocks
 };
 TORCH_MODULE(ResNet);
 
