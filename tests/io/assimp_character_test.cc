@@ -15,20 +15,14 @@
 #include "layers/skinning.h"
 #include "model/kinematics.h"
 #include "test_data.h"
+#include "text_edit.h"
 
 namespace deepcap {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& run) {
-  try {
-    run();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 std::string BcnPath() { return testing::AssimpModelPath("X/BCN_Epileptic.X"); }
 

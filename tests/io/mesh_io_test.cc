@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "test_data.h"
+#include "text_edit.h"
 
 namespace deepcap {
 namespace {
@@ -20,14 +21,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string ErrorOf(const std::function<void()>& run) {
-  try {
-    run();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 std::string WriteText(const std::string& dir, const std::string& name, const std::string& text) {
   const std::string path = dir + "/" + name;

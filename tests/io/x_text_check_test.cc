@@ -20,14 +20,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string ErrorOf(const std::function<void()>& run) {
-  try {
-    run();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 // A skinned, animated quad with every object the check reads, comments and a template.
 constexpr char kQuad[] = R"(xof 0303txt 0032
