@@ -51,7 +51,7 @@ if(DEEPCAP_FUZZ)
     message(FATAL_ERROR "DEEPCAP_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
