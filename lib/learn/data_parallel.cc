@@ -40,6 +40,10 @@ double StepTotals::Loss() const {
 
 void DataParallelBackward(const Distributed& group, StepTotals* totals, const torch::Tensor& loss,
                           torch::nn::Module& net) {
+  if (group.size() == 1) {  // one process: the plain backward pass, the same bytes as before
+    loss.backward();
+    return;
+  }
   const double own = totals->evaluated;
   std::vector<double> sums = {totals->evaluated, totals->cost};
   sums.insert(sums.end(), totals->terms.data(), totals->terms.data() + totals->terms.size());

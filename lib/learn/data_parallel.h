@@ -40,6 +40,7 @@ struct StepTotals {
 // over its own evaluated samples) scaled by its share of the evaluated samples, and sums the
 // gradients of `net`'s parameters over the processes: the gradients are then those of the mean
 // loss over the combined batch (as averaging equal shares would give, without a pass to divide).
+// With one process, just loss.backward().
 void DataParallelBackward(const Distributed& group, StepTotals* totals, const torch::Tensor& loss,
                           torch::nn::Module& net);
 

@@ -350,11 +350,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     // The combined batch's loss and terms: sums over the processes' evaluated samples.
     StepTotals totals = {static_cast<double>(batch - failed), result.evaluation.costs.sum(),
                          result.evaluation.term_costs.colwise().sum()};
-    if (ranks > 1) {
-      DataParallelBackward(group, &totals, loss, *net);
-    } else {
-      loss.backward();
-    }
+    DataParallelBackward(group, &totals, loss, *net);
     optimiser.step();
     network_seconds += SecondsSince(mark);
     const double seconds = SecondsSince(step_start);
