@@ -1,10 +1,12 @@
 // deepcap mvbl --dataset=SEQ [--frames=a:b[:step]] [--cameras=NAME,NAME,...] [--graph=GRAPH]
 //              [--stages=pose,deform] [--shard=i/n] [--pose_iterations=N]
-//              [--deformation_iterations=N] [--refine_iterations=N] --out=OUT
+//              [--deformation_iterations=N] [--refine_iterations=N] [--init=PRED] --out=OUT
 // Multi-view baseline over a sequence (lib/solve/mvbl.h); --frames selects by frame number (as
 // sequence.json and the file names number them: 800:810 on a sequence of frames 800..999). Writes
 // OUT/motion.motion, OUT/deformation.json, OUT/meshes.meshes, OUT/landmarks3d.json and
 // OUT/report.json.
+// --init=PRED starts every frame from a prediction folder (solve/mvbl_init.h) instead of the
+// previous frame's solution: no restarts, no dependence between frames.
 // --shard=i/n fits the i-th (0-based) of n contiguous chunks of the selected frames, so a
 // cluster array job can split a sequence; `deepcap merge --inputs=OUT0,OUT1,... --out=OUT` joins
 // the shards' outputs.
@@ -18,12 +20,13 @@
 #include "core/atomic_file.h"
 #include "core/frame_selection.h"
 #include "core/heap_reuse.h"
-#include "eval/vertex_error.h"
-#include "io/skeletool_meshes.h"
 #include "core/string_list.h"
+#include "eval/vertex_error.h"
 #include "io/graph_io.h"
 #include "io/sequence.h"
+#include "io/skeletool_meshes.h"
 #include "solve/mvbl.h"
+#include "solve/mvbl_init.h"
 #include "solve/mvbl_output.h"
 #include "solve/mvbl_sequence.h"
 
@@ -36,6 +39,11 @@ DEFINE_int32(stop_after_frames, -1,
              "testing: stop after fitting this many frames, leaving the progress file");
 DEFINE_int32(pose_iterations, deepcap::MvblOptions().pose_iterations,
              "pose stage: solver iterations per reweighting round");
+DEFINE_int32(hand_iterations, deepcap::MvblOptions().hand_iterations,
+             "hand stage: iterations fitting the DOFs no landmark moves (wrists, fingers) to the "
+             "silhouettes, between the pose and deformation stages (0: off)");
+DEFINE_double(hand_prior_weight, deepcap::MvblOptions().hand_prior_weight,
+              "hand stage: weight of the pull of those DOFs to their start (px^2 per unit^2)");
 DEFINE_bool(data_to_model, false,
             "deformation stage: add the original's data-to-model silhouette pull (mask contours)");
 DEFINE_double(keypoint_weight, deepcap::MvblOptions().weights.keypoint,
@@ -55,12 +63,16 @@ DEFINE_string(deformation_solver, "cg",
               "deformation stage: cg or cholesky (our Levenberg-Marquardt on 6 x 6 node blocks, "
               "its steps by preconditioned conjugate gradients or CHOLMOD) or ceres (Ceres' "
               "SPARSE_NORMAL_CHOLESKY: the same iteration, 5 times slower)");
+DEFINE_string(pose_solver, "dense",
+              "pose stage: dense (our Levenberg-Marquardt on the free DOFs' dense normal "
+              "equations) or ceres (Ceres' DENSE_QR with the held DOFs in a SubsetManifold)");
 DEFINE_bool(log_solver, false, "print Ceres' progress and reports of the sparse stages to stderr");
 DECLARE_string(dataset);
 DECLARE_string(cameras);
 DECLARE_string(frames);
 DECLARE_string(graph);
 DECLARE_string(graph_mesh);
+DECLARE_string(init);
 DECLARE_string(out);
 
 namespace deepcap {
@@ -119,6 +131,9 @@ int RunMvbl() {
     throw Error("--pose_iterations, --deformation_iterations: expected at least 1");
   options.pose_iterations = FLAGS_pose_iterations;
   options.deformation_iterations = FLAGS_deformation_iterations;
+  if (FLAGS_hand_iterations < 0) throw Error("--hand_iterations: expected 0 or more");
+  options.hand_iterations = FLAGS_hand_iterations;
+  options.hand_prior_weight = FLAGS_hand_prior_weight;
   if (FLAGS_refine_iterations < 0) throw Error("--refine_iterations: expected 0 or more");
   options.refinement_iterations = FLAGS_refine_iterations;
   options.refinement_keypoint_weight = FLAGS_refine_keypoint_weight;
@@ -137,6 +152,13 @@ int RunMvbl() {
   } else {
     throw Error("--deformation_solver: expected cg, cholesky or ceres, found '" +
                 FLAGS_deformation_solver + "'");
+  }
+  if (FLAGS_pose_solver == "dense") {
+    options.pose_solver = MvblPoseSolver::kDense;
+  } else if (FLAGS_pose_solver == "ceres") {
+    options.pose_solver = MvblPoseSolver::kCeres;
+  } else {
+    throw Error("--pose_solver: expected dense or ceres, found '" + FLAGS_pose_solver + "'");
   }
   if (!options.pose_stage && !options.deformation_stage)
     throw Error("--stages: expected pose, deform or pose,deform, found '" + FLAGS_stages + "'");
@@ -166,6 +188,8 @@ int RunMvbl() {
   request.deformation_iterations = FLAGS_deformation_iterations;
   request.refine_iterations = FLAGS_refine_iterations;
   request.refine_keypoint_weight = FLAGS_refine_keypoint_weight;
+  request.hand_iterations = FLAGS_hand_iterations;
+  request.hand_prior_weight = FLAGS_hand_prior_weight;
   request.keypoint_weight = FLAGS_keypoint_weight;
   request.silhouette_weight = FLAGS_silhouette_weight;
   request.arap_weight = FLAGS_arap_weight;
@@ -175,6 +199,24 @@ int RunMvbl() {
   run.observations.contours = options.deformation_stage && FLAGS_data_to_model;
   run.resume = FLAGS_resume;
   run.stop_after_frames = FLAGS_stop_after_frames;
+  MvblStarts starts;
+  if (!FLAGS_init.empty()) {
+    starts = ReadMvblStarts(FLAGS_init, character, graph.NumNodes() > 0 ? &graph : nullptr);
+    std::string missing;
+    int num_missing = 0;
+    for (int frame : request.frames) {
+      if (starts.frames.count(frame)) continue;
+      if (++num_missing <= 5) missing += (missing.empty() ? "" : ", ") + std::to_string(frame);
+    }
+    if (num_missing > 0)
+      throw Error("--init=" + FLAGS_init + ": expected every frame to fit; " +
+                  std::to_string(num_missing) + " missing (" + missing +
+                  (num_missing > 5 ? ", ...)" : ")"));
+    request.init = FLAGS_init;
+    run.starts = &starts;
+    std::cerr << "mvbl: each frame starts from the " << starts.kind << " prediction " << FLAGS_init
+              << "\n";
+  }
   if (!FitMvblSequence(sequence, character, graph.NumNodes() > 0 ? &graph : nullptr, options, run,
                        &std::cerr)) {
     std::printf("mvbl: stopped after %d frames; rerun to resume\n", FLAGS_stop_after_frames);

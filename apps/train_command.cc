@@ -50,8 +50,9 @@ DEFINE_string(crop_jitter, "0.1,0.05",
 DEFINE_int32(checkpoint_every, 200, "iterations between checkpoints");
 DEFINE_string(device, "cpu", "torch device (cpu, or cuda with a CUDA build of LibTorch)");
 DEFINE_string(init, "",
-              "pretrained backbone weights: a TorchScript file or a state dict saved with "
-              "torch.save (e.g. torchvision's ImageNet ResNet); empty: from scratch");
+              "train: pretrained backbone weights, a TorchScript file or a state dict saved with "
+              "torch.save (e.g. torchvision's ImageNet ResNet; empty: from scratch); mvbl: a "
+              "prediction folder (infer, mvbl, gt/) each frame starts from");
 DEFINE_int32(mean_pose_frames, deepcap::PoseNetTrainingOptions().mean_pose_frames,
              "training frames whose MVBL pose-stage mean starts the head (0: the rest pose)");
 DEFINE_int32(stop_after, -1, "testing: stop after this many iterations, leaving the checkpoint");

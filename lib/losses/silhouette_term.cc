@@ -31,7 +31,12 @@ void SilhouetteTerm::AddResidualBlocks(const TermContext& context, ResidualBlock
   cameras_ = context.rig.Size();
   Check(context.observations, cameras_);
   FrameParameters& parameters = context.state.parameters();
-  for (int i = 0; i < context.character.mesh.NumVertices(); ++i) {
+  const int num_vertices = context.character.mesh.NumVertices();
+  std::vector<int> vertices = options_.vertices;
+  if (vertices.empty())
+    for (int i = 0; i < num_vertices; ++i) vertices.push_back(i);
+  for (int i : vertices) {
+    if (i < 0 || i >= num_vertices) throw Error("silhouette term: a vertex out of range");
     std::vector<double*> blocks;
     for (int e = graph->vertex_begin[i]; e < graph->vertex_begin[i + 1]; ++e) {
       blocks.push_back(parameters.euler_block(graph->vertex_node[e]));

@@ -3,6 +3,8 @@
 // energy's distance fields and the FrameState's boundary sets.
 #pragma once
 
+#include <vector>
+
 #include "losses/energy_term.h"
 
 namespace deepcap {
@@ -13,6 +15,7 @@ struct SilhouetteTermOptions {
   bool data_to_model = false;         // the original's data-to-model pull (needs contours)
   int rows = 0;                       // SilhouetteCost's compact layout (0: one row per camera)
   bool couple_pose = false;
+  std::vector<int> vertices;  // the template vertices with a block (empty: every vertex)
 };
 
 class SilhouetteTerm final : public EnergyTerm {

@@ -4,9 +4,9 @@
 
 #include <memory>
 
-#include "render/mask_iou.h"
 #include "losses/observations.h"
 #include "model/landmarks.h"
+#include "render/mask_iou.h"
 #include "render/rasterizer.h"
 #include "solve/mvbl.h"
 

@@ -12,6 +12,7 @@
 #include "core/stopwatch.h"
 #include "layers/global_alignment.h"
 #include "layers/posed_surface.h"
+#include "losses/silhouette_term.h"
 #include "model/kinematics.h"
 
 namespace deepcap {
@@ -33,6 +34,12 @@ ceres::Solver::Summary SolveSparse(int iterations, bool log, ceres::Problem* pro
   ceres::Solve(solver, problem, &summary);
   if (log) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
   return summary;
+}
+
+// Appends `warning` unless it is there already.
+void AddWarning(const std::string& warning, std::vector<std::string>* warnings) {
+  if (std::find(warnings->begin(), warnings->end(), warning) == warnings->end())
+    warnings->push_back(warning);
 }
 
 // Writes a solution's DOFs, t, A and T into an energy's parameters.
@@ -81,6 +88,24 @@ MvblSolver::MvblSolver(const Character& character, const EmbeddedGraph* graph, c
       fixed_dofs_.push_back(d);
   }
   std::sort(fixed_dofs_.begin(), fixed_dofs_.end());
+  // The hand stage's DOFs (held, not prismatic), the joints they move (with their descendants)
+  // and the vertices skinned to those.
+  std::vector<bool> moved(skeleton.NumJoints(), false);
+  for (int d : fixed_dofs_) {
+    if (std::binary_search(prismatic_dofs_.begin(), prismatic_dofs_.end(), d)) continue;
+    hand_dofs_.push_back(d);
+    for (const DofJoint& dj : skeleton.dofs[d].joints)
+      moved[dj.joint] = moved[dj.joint] || dj.weight;
+  }
+  for (int j = 0; j < skeleton.NumJoints(); ++j)  // parents come before their children
+    if (skeleton.joints[j].parent >= 0 && moved[skeleton.joints[j].parent]) moved[j] = true;
+  const Skin& skin = character.skin;
+  for (int v = 0; v < skin.NumVertices(); ++v) {
+    bool on_hand = false;
+    for (int i = skin.vertex_begin[v]; i < skin.vertex_begin[v + 1]; ++i)
+      on_hand |= skin.influence_weight[i] > 0 && moved[skin.bone_joint[skin.influence_bone[i]]];
+    if (on_hand) hand_vertices_.push_back(v);
+  }
   // The first revolute joint about the vertical: the body's heading, tried in restarts.
   for (int j = 0; j < skeleton.NumJoints() && root_rotation_dof_ < 0; ++j) {
     const Joint& joint = skeleton.joints[j];
@@ -108,28 +133,29 @@ std::vector<Eigen::Vector3d> MvblSolver::Surface(const MvblFrameResult& result) 
 }
 
 MvblFrameResult MvblSolver::SolveFrame(const FrameObservations& observations,
-                                       const MvblFrameResult* previous) {
+                                       const MvblFrameResult* previous,
+                                       const MvblFrameResult* start_from) {
+  const MvblFrameResult* from = start_from ? start_from : previous;
   MvblFrameResult result;
-  result.dofs = previous ? previous->dofs : character_.rest_dofs;
-  result.translation = previous ? previous->translation : Eigen::Vector3d::Zero();
+  result.dofs = from ? from->dofs : character_.rest_dofs;
+  result.translation = from ? from->translation : Eigen::Vector3d::Zero();
   result.deformation_radius = previous ? previous->deformation_radius : 0.0;
   if (graph_) {
-    result.node_euler = previous && !previous->node_euler.empty()
-                            ? previous->node_euler
-                            : std::vector<double>(3 * graph_->NumNodes(), 0.0);
-    result.node_translation = previous && !previous->node_translation.empty()
-                                  ? previous->node_translation
-                                  : std::vector<double>(3 * graph_->NumNodes(), 0.0);
+    const size_t size = 3 * graph_->NumNodes();
+    const bool deformed =
+        from && from->node_euler.size() == size && from->node_translation.size() == size;
+    result.node_euler = deformed ? from->node_euler : std::vector<double>(size, 0.0);
+    result.node_translation = deformed ? from->node_translation : std::vector<double>(size, 0.0);
   }
   if (options_.deformation_stage && graph_ &&
       observations.distance_fields.size() != static_cast<size_t>(rig_.Size()))
     throw Error("mvbl: the deformation stage needs one mask per camera");
   // A start that was never fitted (an initial pose) is no start: the frame begins as a first.
-  const bool first_frame = previous == nullptr || previous->status == kMvblInitial;
+  const bool first_frame =
+      start_from == nullptr && (previous == nullptr || previous->status == kMvblInitial);
   const MvblFrameResult start = result;
   const auto warn = [&result](const std::string& warning) {
-    if (std::find(result.warnings.begin(), result.warnings.end(), warning) == result.warnings.end())
-      result.warnings.push_back(warning);
+    AddWarning(warning, &result.warnings);
   };
   const auto keep_start = [&](const std::string& why) {
     std::vector<std::string> warnings = std::move(result.warnings);
@@ -191,13 +217,14 @@ void MvblSolver::SolveStages(const FrameObservations& observations, bool first_f
       Eigen::Vector3d& d = in_front.keypoints[c][m];
       if (EffectiveConfidence(d[2]) == 0.0 || rig_.cameras[c].Depth(landmarks[m]) > 0) continue;
       d.setZero();
-      const std::string warning =
-          "behind_camera:" + rig_.cameras[c].name + "/landmark " + std::to_string(m);
-      if (std::find(result->warnings.begin(), result->warnings.end(), warning) ==
-          result->warnings.end())
-        result->warnings.push_back(warning);
+      AddWarning("behind_camera:" + rig_.cameras[c].name + "/landmark " + std::to_string(m),
+                 &result->warnings);
     }
   }
+  // The hand stage needs the masks (the sequence's silhouettes are read for the deformation).
+  if (options_.hand_iterations > 0 && graph_ && !hand_vertices_.empty() &&
+      in_front.distance_fields.size() == static_cast<size_t>(rig_.Size()))
+    SolveHands(in_front, result);
   if (options_.deformation_stage && graph_) SolveDeformation(in_front, result);
   if (options_.refinement_iterations > 0 && options_.pose_stage && options_.deformation_stage &&
       graph_)
@@ -230,7 +257,11 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
     }
     pose_energy_ = std::make_unique<FrameEnergy>(character_, nullptr, rig_, observations,
                                                  std::move(terms), StateOptions(layout));
-    if (!fixed_dofs_.empty()) {
+    if (options_.pose_solver == MvblPoseSolver::kDense) {
+      LevenbergMarquardtOptions solver;
+      solver.max_iterations = options_.pose_iterations;
+      pose_solver_ = std::make_unique<DensePoseSolver>(pose_energy_.get(), fixed_dofs_, solver);
+    } else if (!fixed_dofs_.empty()) {
       pose_energy_->problem().SetManifold(
           pose_energy_->dofs_block(),
           new ceres::SubsetManifold(character_.skeleton.NumDofs(), fixed_dofs_));
@@ -259,25 +290,35 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
       const std::vector<Eigen::Vector3d> at_start = Landmarks(trial);
       for (int c = 0; c < rig_.Size(); ++c)
         for (int m = 0; m < num_landmarks; ++m)
-          if (rig_.cameras[c].Depth(at_start[m]) <= 0) weighted.keypoints[c][m][2] = 0.0;
+          if (rig_.cameras[c].Depth(at_start[m]) <= 0) {
+            if (EffectiveConfidence(weighted.keypoints[c][m][2]) > 0)
+              AddWarning("behind_camera:" + rig_.cameras[c].name + "/landmark " + std::to_string(m),
+                         &trial.warnings);
+            weighted.keypoints[c][m][2] = 0.0;
+          }
       energy.SetObservations(weighted);
       if (pose_prior_) pose_prior_->SetTarget(initial);
       energy.parameters().SetDofs(trial.dofs);
       energy.parameters().translation() = trial.translation;
       if (round == 0 && &initial == &starts.front()) result->cost_before = energy.CostPerTerm();
-      ceres::Solver::Options solver;
-      solver.linear_solver_type = ceres::DENSE_QR;
-      solver.max_num_iterations = options_.pose_iterations;
-      solver.logging_type = ceres::SILENT;  // see SolveSparse
-      solver.num_threads = 1;
-      ceres::Solver::Summary summary;
-      ceres::Solve(solver, &energy.problem(), &summary);
-      trial.pose_iterations += static_cast<int>(summary.iterations.size());
+      if (pose_solver_) {
+        trial.pose_iterations += pose_solver_->Solve().iterations + 1;  // as Ceres counts
+      } else {
+        ceres::Solver::Options solver;
+        solver.linear_solver_type = ceres::DENSE_QR;
+        solver.max_num_iterations = options_.pose_iterations;
+        solver.logging_type = ceres::SILENT;  // see SolveSparse
+        solver.num_threads = 1;
+        ceres::Solver::Summary summary;
+        ceres::Solve(solver, &energy.problem(), &summary);
+        trial.pose_iterations += static_cast<int>(summary.iterations.size());
+      }
       trial.dofs = energy.parameters().dofs();
       trial.translation = energy.parameters().translation();
       // Huber weights from the reprojection errors of the original detections.
       const std::vector<Eigen::Vector3d> landmarks = Landmarks(trial);
       double cost = 0;
+      bool reweighted = false;  // any weight other than this round's
       for (int c = 0; c < rig_.Size(); ++c) {
         const Camera& camera = rig_.cameras[c];
         for (int m = 0; m < num_landmarks; ++m) {
@@ -293,23 +334,63 @@ void MvblSolver::SolvePose(const FrameObservations& observations, bool first_fra
           cost += sigma * (error <= options_.huber_px
                                ? error * error
                                : options_.huber_px * (2 * error - options_.huber_px));
-          weighted.keypoints[c][m][2] =
-              !behind && w * d[2] >= kMinKeypointConfidence ? w * d[2] : 0.0;
+          const double weight = !behind && w * d[2] >= kMinKeypointConfidence ? w * d[2] : 0.0;
+          reweighted |= weight != weighted.keypoints[c][m][2];
+          weighted.keypoints[c][m][2] = weight;
         }
       }
       trial.cost_after = energy.CostPerTerm();
-      if (round + 1 == options_.reweighting_rounds && cost < best_cost) {
+      // Unchanged weights make the next round this one's problem from its solution: done.
+      const bool last = round + 1 == options_.reweighting_rounds || !reweighted;
+      if (last && cost < best_cost) {
         best_cost = cost;
         best = trial;
         pose_keypoints_ = weighted.keypoints;
       }
+      if (last) break;
     }
   }
   result->dofs = best.dofs;
   result->translation = best.translation;
   result->pose_iterations = best.pose_iterations;
+  // The detections the chosen solve left out (behind their camera at a round's start), named.
+  for (size_t w = result->warnings.size(); w < best.warnings.size(); ++w)
+    AddWarning(best.warnings[w], &result->warnings);
   for (const auto& [term, cost] : best.cost_after) result->cost_after[term] = cost;
   result->pose_seconds = SecondsSince(start);
+}
+
+void MvblSolver::SolveHands(const FrameObservations& observations, MvblFrameResult* result) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!hand_energy_) {
+    SilhouetteTermOptions silhouette;
+    silhouette.weight = options_.weights.silhouette;
+    silhouette.rows = options_.layout.silhouette_rows;
+    silhouette.couple_pose = true;
+    silhouette.vertices = hand_vertices_;
+    std::vector<std::unique_ptr<EnergyTerm>> terms;
+    terms.push_back(std::make_unique<SilhouetteTerm>(silhouette));
+    auto prior = std::make_unique<PosePriorTerm>(options_.hand_prior_weight);
+    hand_prior_ = prior.get();
+    terms.push_back(std::move(prior));
+    hand_energy_ = std::make_unique<FrameEnergy>(character_, graph_, rig_, observations,
+                                                 std::move(terms), StateOptions(options_.layout));
+    hand_energy_->state().SetDerivativeDofs(hand_dofs_);
+    std::vector<int> held;
+    for (int d = 0; d < character_.skeleton.NumDofs(); ++d)
+      if (!std::binary_search(hand_dofs_.begin(), hand_dofs_.end(), d)) held.push_back(d);
+    LevenbergMarquardtOptions solver;
+    solver.max_iterations = options_.hand_iterations;
+    hand_solver_ = std::make_unique<DensePoseSolver>(hand_energy_.get(), held, solver,
+                                                     /*hold_translation=*/true);
+  }
+  FrameEnergy& energy = *hand_energy_;
+  energy.SetObservations(observations);
+  LoadParameters(*result, &energy.parameters());
+  hand_prior_->SetTarget(result->dofs);
+  result->hand_iterations = hand_solver_->Solve().iterations + 1;  // as Ceres counts
+  result->dofs = energy.parameters().dofs();
+  result->hand_seconds = SecondsSince(start);
 }
 
 void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFrameResult* result) {
@@ -345,7 +426,7 @@ void MvblSolver::SolveDeformation(const FrameObservations& observations, MvblFra
                    "linear solves %.1f ms, cg %d\n",
                    summary.initial_cost, summary.final_cost, summary.iterations,
                    summary.successful_steps, 1e3 * summary.evaluate_seconds,
-                   1e3 * summary.linear_seconds, summary.cg_iterations);
+                   1e3 * summary.linear_seconds, summary.inner_iterations);
   }
   result->node_euler = energy.parameters().NodeEulerVector();
   result->node_translation = energy.parameters().NodeTranslationVector();

@@ -27,6 +27,7 @@
 #include "model/camera.h"
 #include "model/character.h"
 #include "model/embedded_graph.h"
+#include "solve/dense_pose_solver.h"
 #include "solve/node_block_solver.h"
 
 namespace deepcap {
@@ -35,6 +36,9 @@ namespace deepcap {
 // the same iteration as Ceres', on the non-zero rows only) with conjugate gradients or CHOLMOD
 // for its steps, or Ceres' SPARSE_NORMAL_CHOLESKY, for comparison.
 enum class MvblDeformationSolver { kConjugateGradients, kCholesky, kCeres };
+// The pose stage's: our dense Levenberg-Marquardt over the free DOFs and t
+// (solve/dense_pose_solver.h), or Ceres' DENSE_QR with the held DOFs in a SubsetManifold.
+enum class MvblPoseSolver { kDense, kCeres };
 
 struct MvblOptions {
   bool pose_stage = true;
@@ -53,8 +57,10 @@ struct MvblOptions {
     l.silhouette_rows = 4;
     return l;
   }();
-  double huber_px = 8.0;       // reprojection error beyond which a detection is down-weighted
-  int reweighting_rounds = 3;  // pose solves with updated detection weights
+  double huber_px = 8.0;  // reprojection error beyond which a detection is down-weighted
+  // Pose solves with updated detection weights, at most: the rounds stop once no weight changes
+  // (with clean detections after the first).
+  int reweighting_rounds = 3;
   int pose_iterations = 50;
   // Few: with the previous frame's deformation (and trust region) as the start, the cost settles
   // within 3 to 4 Levenberg-Marquardt steps. On 40 DDC test frames 4 instead of 6 cost 0.02
@@ -71,18 +77,29 @@ struct MvblOptions {
   // 10 they improve the fit (GLE 3.3 -> 3.0 mm, AMVIoU 94.9 -> 96.2 %, median vertex error to
   // the truth 9.2 -> 5.2 mm).
   double refinement_keypoint_weight = 10.0;
+  // Hand stage, between the pose and deformation stages, with a graph and the masks: the DOFs
+  // that move no landmark (wrists, fingers, ...: the pose stage holds them) fitted to the
+  // silhouettes of the vertices they move, by L_sil with its pose derivatives, the rest of the
+  // pose, t and the deformation (the previous frame's) held, with a prior towards their start
+  // (px^2 per DOF unit^2). On two 40-frame DDC test clips (800:840, 940:980) 5 iterations cut
+  // the vertex error's p95 from 54.5 to 37.6 and from 48.2 to 21.3 mm and lift AMVIoU by 1.1
+  // points; a prior of 100 instead of 1000 gave 41.5 and 36.6 mm. 0 iterations: off.
+  int hand_iterations = 5;
+  double hand_prior_weight = 1000.0;
   int root_restarts = 4;  // first frame: root rotations about the vertical axis tried
   // Weak pull of the DOFs towards the start of the frame (the previous solution), px^2 per
   // DOF unit^2 (PosePriorTerm): it settles what the landmarks do not observe (redundant spine
   // joints, limb twist).
   double dof_prior_weight = 100.0;
   MvblDeformationSolver deformation_solver = MvblDeformationSolver::kConjugateGradients;
+  MvblPoseSolver pose_solver = MvblPoseSolver::kDense;
   bool log_solver = false;  // Ceres' progress and full reports of the sparse stages to stderr
 };
 
 // A frame's status: fitted, or, when it could not be fitted (no usable detection, a solution that
 // is not finite, a solver failure), the solution it started from kept: the previous frame's
-// ("held") or, with no fitted frame before it, the initial pose ("initial": the rest pose at
+// ("held"; with a start from a prediction, that start) or, with no fitted frame before it, the
+// initial pose ("initial": the rest pose at
 // t = 0, undeformed). A frame after an initial one starts as a first frame does.
 constexpr const char* kMvblFitted = "fitted";
 constexpr const char* kMvblHeld = "held";
@@ -103,8 +120,9 @@ struct MvblFrameResult {
   // solve starts (0: its default start); kept by mvbl's progress so a resumed run continues alike.
   double deformation_radius = 0;
   std::map<std::string, double> cost_before, cost_after;  // by term name
-  int pose_iterations = 0, deformation_iterations = 0, refinement_iterations = 0;
-  double pose_seconds = 0, deformation_seconds = 0, refinement_seconds = 0;
+  int pose_iterations = 0, hand_iterations = 0, deformation_iterations = 0,
+      refinement_iterations = 0;
+  double pose_seconds = 0, hand_seconds = 0, deformation_seconds = 0, refinement_seconds = 0;
   // The joint energy (all terms and the DOF prior) before and after the refinement.
   double refinement_cost_before = 0, refinement_cost_after = 0;
 };
@@ -119,8 +137,12 @@ class MvblSolver {
   // stage's problem is built at the first frame and reused (its structure does not change
   // between frames), so one solver fits one sequence at a time. Degenerate frames go on (see
   // MvblFrameResult's status and warnings): the result is always finite.
-  MvblFrameResult SolveFrame(const FrameObservations& observations,
-                             const MvblFrameResult* previous);
+  // `start` (may be null; solve/mvbl_init.h): the frame starts from its dofs, translation and
+  // (when not empty) node A, T instead of the previous solution's, and as a next frame does:
+  // no global alignment and no root restarts. The deformation solver's trust region still
+  // comes from `previous`.
+  MvblFrameResult SolveFrame(const FrameObservations& observations, const MvblFrameResult* previous,
+                             const MvblFrameResult* start = nullptr);
 
   // World landmarks (mm) of a solution: FK(dofs) + t.
   std::vector<Eigen::Vector3d> Landmarks(const MvblFrameResult& result) const;
@@ -132,6 +154,7 @@ class MvblSolver {
   void SolveStages(const FrameObservations& observations, bool first_frame,
                    MvblFrameResult* result);
   void SolvePose(const FrameObservations& observations, bool first_frame, MvblFrameResult* result);
+  void SolveHands(const FrameObservations& observations, MvblFrameResult* result);
   void SolveDeformation(const FrameObservations& observations, MvblFrameResult* result);
   void SolveRefinement(const FrameObservations& observations, MvblFrameResult* result);
 
@@ -146,7 +169,15 @@ class MvblSolver {
   // The pose stage's energy (L_kp, L_limit and the DOF prior), reused for every round, restart
   // and frame.
   std::unique_ptr<FrameEnergy> pose_energy_;
-  PosePriorTerm* pose_prior_ = nullptr;  // owned by pose_energy_
+  PosePriorTerm* pose_prior_ = nullptr;           // owned by pose_energy_
+  std::unique_ptr<DensePoseSolver> pose_solver_;  // with MvblPoseSolver::kDense
+  // The hand stage's energy (L_sil of hand_vertices_ with pose derivatives, a DOF prior) and
+  // solver over hand_dofs_.
+  std::unique_ptr<FrameEnergy> hand_energy_;
+  PosePriorTerm* hand_prior_ = nullptr;  // owned by hand_energy_
+  std::unique_ptr<DensePoseSolver> hand_solver_;
+  std::vector<int> hand_dofs_;      // move no landmark, not prismatic
+  std::vector<int> hand_vertices_;  // skinned to a joint they move
   // The refinement's energy, likewise reused, and the pose stage's reweighted detections.
   FrameObservations refinement_observations_;
   std::unique_ptr<FrameEnergy> refinement_energy_;

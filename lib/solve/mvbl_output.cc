@@ -51,8 +51,10 @@ nlohmann::json MvblFrameReport(const MvblFrameResult& r) {
           {"cost_after", CostsToJson(r.cost_after)},
           {"translation_mm", {r.translation.x(), r.translation.y(), r.translation.z()}},
           {"pose_iterations", r.pose_iterations},
+          {"hand_iterations", r.hand_iterations},
           {"deformation_iterations", r.deformation_iterations},
           {"pose_seconds", r.pose_seconds},
+          {"hand_seconds", r.hand_seconds},
           {"deformation_seconds", r.deformation_seconds},
           {"refinement_iterations", r.refinement_iterations},
           {"refinement_seconds", r.refinement_seconds}};

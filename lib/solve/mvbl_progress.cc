@@ -53,19 +53,25 @@ MvblProgressFrame FrameFromJson(const nlohmann::json& j) {
 std::string MvblProgressPath(const std::string& out) { return out + "/mvbl_progress.jsonl"; }
 
 nlohmann::json MvblProgressHeader(const MvblRequest& r) {
-  return {{"format", kMvblProgressFormat},
-          {"dataset", std::filesystem::absolute(r.dataset).lexically_normal().string()},
-          {"frames", r.frames},
-          {"cameras", r.cameras},
-          {"graph", r.graph},
-          {"stages", r.stages},
-          {"pose_iterations", r.pose_iterations},
-          {"deformation_iterations", r.deformation_iterations},
-          {"refine_iterations", r.refine_iterations},
-          {"refine_keypoint_weight", r.refine_keypoint_weight},
-          {"weights",
-           {r.keypoint_weight, r.silhouette_weight, r.arap_weight, r.keypoint_graph_weight,
-            r.data_to_model}}};
+  nlohmann::json header = {
+      {"format", kMvblProgressFormat},
+      {"dataset", std::filesystem::absolute(r.dataset).lexically_normal().string()},
+      {"frames", r.frames},
+      {"cameras", r.cameras},
+      {"graph", r.graph},
+      {"stages", r.stages},
+      {"pose_iterations", r.pose_iterations},
+      {"deformation_iterations", r.deformation_iterations},
+      {"refine_iterations", r.refine_iterations},
+      {"refine_keypoint_weight", r.refine_keypoint_weight},
+      {"hand_iterations", r.hand_iterations},
+      {"hand_prior_weight", r.hand_prior_weight},
+      {"weights",
+       {r.keypoint_weight, r.silhouette_weight, r.arap_weight, r.keypoint_graph_weight,
+        r.data_to_model}}};
+  if (!r.init.empty())
+    header["init"] = std::filesystem::absolute(r.init).lexically_normal().string();
+  return header;
 }
 
 std::vector<MvblProgressFrame> ReadMvblProgress(const std::string& path,

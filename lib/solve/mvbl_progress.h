@@ -4,7 +4,9 @@
 //     {"format": "deepcap mvbl progress v1", "dataset": absolute path, "frames": [numbers],
 //      "cameras": text, "graph": text, "stages": text, "pose_iterations": n,
 //      "deformation_iterations": n, "refine_iterations": n, "refine_keypoint_weight": w,
-//      "weights": [keypoint, silhouette, arap, keypoint_graph, data_to_model]}
+//      "hand_iterations": n, "hand_prior_weight": w,
+//      "weights": [keypoint, silhouette, arap, keypoint_graph, data_to_model],
+//      "init": absolute path of --init's prediction folder (only when given)}
 //   then one line per fitted frame, in the header's frame order:
 //     {"frame": number, "dofs": [..], "t": [x, y, z] (mm), "A": [3K] (rad), "T": [3K] (mm),
 //      "radius": the deformation solver's final trust-region radius (the next frame's start),
@@ -31,9 +33,11 @@ struct MvblRequest {
   std::vector<int> frames;             // frame numbers of this run (after --frames and --shard)
   std::string cameras, graph, stages;  // the flags' text
   int pose_iterations = 0, deformation_iterations = 0, refine_iterations = 0;
-  double refine_keypoint_weight = 0;
+  int hand_iterations = 0;
+  double refine_keypoint_weight = 0, hand_prior_weight = 0;
   double keypoint_weight = 0, silhouette_weight = 0, arap_weight = 0, keypoint_graph_weight = 0;
   bool data_to_model = false;
+  std::string init;  // --init's folder; in the header only when set
 };
 
 nlohmann::json MvblProgressHeader(const MvblRequest& request);

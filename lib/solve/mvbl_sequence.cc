@@ -6,6 +6,7 @@
 #include <future>
 #include <memory>
 
+#include "core/error.h"
 #include "core/stopwatch.h"
 #include "solve/mvbl_output.h"
 
@@ -54,7 +55,14 @@ bool FitMvblSequence(const Sequence& sequence, const Character& character,
     const int frame = frames[k];
     const FrameObservations observations = next.get();
     if (k + 1 < frames.size()) next = std::async(std::launch::async, read, frames[k + 1]);
-    const MvblFrameResult result = solver.SolveFrame(observations, previous.get());
+    const MvblFrameResult* init = nullptr;
+    if (run.starts) {
+      const auto it = run.starts->frames.find(frame);
+      if (it == run.starts->frames.end())
+        throw Error("mvbl: the initialisation has no frame " + std::to_string(frame));
+      init = &it->second;
+    }
+    const MvblFrameResult result = solver.SolveFrame(observations, previous.get(), init);
     const nlohmann::json report = MvblFrameReport(result);
     progress.Write({frame, result, report});
     record(frame, result, report);

@@ -12,6 +12,7 @@
 #include "model/embedded_graph.h"
 #include "solve/frame_observations_io.h"
 #include "solve/mvbl.h"
+#include "solve/mvbl_init.h"
 #include "solve/mvbl_progress.h"
 
 namespace deepcap {
@@ -22,6 +23,9 @@ struct MvblSequenceRun {
   ObservationRequest observations;  // what each frame reads besides the keypoints
   bool resume = true;               // false: start over, ignoring an earlier progress file
   int stop_after_frames = -1;       // testing: stop after fitting this many (-1: never)
+  // Learned initialisation (solve/mvbl_init.h): every frame starts from its entry here, which
+  // must hold each of the request's frames; null: from the previous frame's solution.
+  const MvblStarts* starts = nullptr;
 };
 
 // Fits the frames of `run` with one solver (each frame from the previous one's solution).

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/stopwatch.h"
+#include "solve/levenberg_marquardt.h"
 
 namespace deepcap {
 namespace {
@@ -19,7 +20,8 @@ using Block6 = Eigen::Matrix<double, kNodeSize, kNodeSize>;
 
 }  // namespace
 
-class NodeBlockSolver::Impl final : public FrameEnergy::BlockVisitor {
+class NodeBlockSolver::Impl final : public FrameEnergy::BlockVisitor,
+                                    public LevenbergMarquardtProblem {
  public:
   Impl(FrameEnergy* energy, const NodeBlockSolverOptions& options)
       : energy_(*energy), options_(options), num_nodes_(energy->parameters().NumNodes()) {
@@ -42,11 +44,36 @@ class NodeBlockSolver::Impl final : public FrameEnergy::BlockVisitor {
   }
   void Visit(const FrameEnergy::BlockJacobian& block) override;
 
+  // LevenbergMarquardtProblem.
+  bool Linearize(bool new_point, double* cost, std::string* error) override {
+    return EvaluateJacobians(new_point, cost, error);
+  }
+  bool EvaluateCost(double* cost, std::string* error) override {
+    return energy_.TryEvaluateBlocks(0, true, cost, nullptr, error);
+  }
+  bool SolveDamped(const Eigen::VectorXd& damping, Eigen::VectorXd* delta,
+                   int* inner_iterations) override {
+    damping_ = damping;
+    return options_.linear_solver == NodeBlockLinearSolver::kCholesky
+               ? SolveCholesky(delta)
+               : SolveConjugateGradients(delta, inner_iterations);
+  }
+  Eigen::VectorXd Diagonal() const override {
+    Eigen::VectorXd diagonal(kNodeSize * num_nodes_);
+    for (int k = 0; k < num_nodes_; ++k)
+      diagonal.segment<kNodeSize>(kNodeSize * k) = h_[diagonal_pair_[k]].diagonal();
+    return diagonal;
+  }
+  const Eigen::VectorXd& Gradient() const override { return g_; }
+  void Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const override {
+    Multiply(x, false, y);
+  }
+  double ParameterNorm() const override;
+  void Move(const Eigen::VectorXd& delta, double sign) override;
+
  private:
   void BuildPattern();
   bool EvaluateJacobians(bool new_point, double* cost, std::string* error);
-  void Damp(double radius);
-  void AddToParameters(const Eigen::VectorXd& delta, double sign);
   // y = H x (+ the damping when `damped`).
   void Multiply(const Eigen::VectorXd& x, bool damped, Eigen::VectorXd* y) const;
   bool SolveCholesky(Eigen::VectorXd* delta);
@@ -191,23 +218,7 @@ void NodeBlockSolver::Impl::Visit(const FrameEnergy::BlockJacobian& block) {
     residuals[num_active++] = block.residuals[r];
   }
   if (num_active == 0) return;
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Eigen::Map<Rows> jacobian(j, num_active, width);
-  Eigen::Map<Eigen::VectorXd> residual(residuals, num_active);
-  // Ceres' corrector for a robust loss (Triggs et al.): J <- sqrt(rho') (J - alpha/s r r^T J),
-  // r <- sqrt(rho') / (1 - alpha) r, so that J^T J and J^T r are those of the robustified cost.
-  const double sqrt_rho1 = std::sqrt(block.rho[1]);
-  if (block.squared > 0.0 && block.rho[2] > 0.0) {
-    const double d = 1.0 + 2.0 * block.squared * block.rho[2] / block.rho[1];
-    const double alpha = 1.0 - std::sqrt(d);
-    const Eigen::RowVectorXd rtj = residual.transpose() * jacobian;
-    jacobian -= (alpha / block.squared) * residual * rtj;
-    residual *= 1.0 / (1.0 - alpha);
-  }
-  if (sqrt_rho1 != 1.0) {
-    jacobian *= sqrt_rho1;
-    residual *= sqrt_rho1;
-  }
+  CorrectForRobustLoss(block, num_active, width, j, residuals);
   const int* pair = pair_of_.data() + pair_begin_[b];
   for (int u = 0; u < n; ++u) {
     const int k = block_nodes_[first + u];
@@ -241,27 +252,12 @@ bool NodeBlockSolver::Impl::EvaluateJacobians(bool new_point, double* cost, std:
   return energy_.TryEvaluateBlocks(kDeformationGroups, new_point, cost, this, error);
 }
 
-void NodeBlockSolver::Impl::Damp(double radius) {
-  // Ceres' Jacobi-scaled Levenberg-Marquardt: with column scales s_i = 1 / (1 + sqrt(H_ii)), the
-  // damping is clamp(s_i^2 H_ii) / radius in the scaled problem, i.e. that / s_i^2 here.
-  for (int k = 0; k < num_nodes_; ++k) {
-    const Block6& h = h_[diagonal_pair_[k]];
-    for (int c = 0; c < kNodeSize; ++c) {
-      const double hii = h(c, c);
-      const double scale = 1.0 / (1.0 + std::sqrt(std::max(hii, 0.0)));
-      const double scaled =
-          std::clamp(hii * scale * scale, options_.min_lm_diagonal, options_.max_lm_diagonal);
-      damping_[kNodeSize * k + c] = scaled / (scale * scale) / radius;
-    }
-  }
-}
-
 void NodeBlockSolver::Impl::Multiply(const Eigen::VectorXd& x, bool damped,
                                      Eigen::VectorXd* y) const {
   if (damped) {
     *y = damping_.cwiseProduct(x);
   } else {
-    y->setZero();
+    y->setZero(x.size());
   }
   for (size_t i = 0; i < pairs_.size(); ++i) {
     const auto [k, l] = pairs_[i];
@@ -329,7 +325,13 @@ bool NodeBlockSolver::Impl::SolveConjugateGradients(Eigen::VectorXd* delta, int*
   return delta->allFinite();
 }
 
-void NodeBlockSolver::Impl::AddToParameters(const Eigen::VectorXd& delta, double sign) {
+double NodeBlockSolver::Impl::ParameterNorm() const {
+  const FrameParameters& parameters = energy_.parameters();
+  return std::sqrt(parameters.node_euler().squaredNorm() +
+                   parameters.node_translation().squaredNorm());
+}
+
+void NodeBlockSolver::Impl::Move(const Eigen::VectorXd& delta, double sign) {
   FrameParameters& parameters = energy_.parameters();
   for (int k = 0; k < num_nodes_; ++k) {
     double* euler = parameters.euler_block(k);
@@ -342,64 +344,7 @@ void NodeBlockSolver::Impl::AddToParameters(const Eigen::VectorXd& delta, double
 }
 
 NodeBlockSolverSummary NodeBlockSolver::Impl::Solve(double initial_radius) {
-  NodeBlockSolverSummary summary;
-  double cost = 0;
-  std::string error;
-  auto start = std::chrono::steady_clock::now();
-  if (!EvaluateJacobians(true, &cost, &error)) throw Error(error);
-  summary.evaluate_seconds += SecondsSince(start);
-  summary.initial_cost = cost;
-  double radius = initial_radius > 0 ? initial_radius : options_.initial_trust_region_radius;
-  double decrease = 2.0;
-  Eigen::VectorXd delta, h_delta(g_.size());
-  for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
-    ++summary.iterations;
-    start = std::chrono::steady_clock::now();
-    Damp(radius);
-    const bool solved = options_.linear_solver == NodeBlockLinearSolver::kCholesky
-                            ? SolveCholesky(&delta)
-                            : SolveConjugateGradients(&delta, &summary.cg_iterations);
-    summary.linear_seconds += SecondsSince(start);
-    double model_reduction = 0;
-    if (solved) {
-      // Model reduction -(g^T d + 1/2 d^T H d) with the undamped H.
-      Multiply(delta, false, &h_delta);
-      model_reduction = -(g_.dot(delta) + 0.5 * delta.dot(h_delta));
-    }
-    bool accepted = false;
-    double new_cost = cost;
-    if (solved && model_reduction > 0) {
-      AddToParameters(delta, 1.0);
-      start = std::chrono::steady_clock::now();
-      const bool evaluated = energy_.TryEvaluateBlocks(0, true, &new_cost, nullptr, &error);
-      summary.evaluate_seconds += SecondsSince(start);
-      const double quality = (cost - new_cost) / model_reduction;
-      accepted = evaluated && std::isfinite(new_cost) && quality > options_.min_relative_decrease;
-      if (accepted) {
-        radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2 * quality - 1, 3)));
-        decrease = 2.0;
-      } else {
-        AddToParameters(delta, -1.0);
-      }
-    }
-    if (!accepted) {
-      radius /= decrease;
-      decrease *= 2.0;
-      continue;
-    }
-    ++summary.successful_steps;
-    const double relative_change = (cost - new_cost) / std::max(cost, 1e-300);
-    cost = new_cost;
-    if (relative_change < options_.function_tolerance || iteration + 1 == options_.max_iterations)
-      break;
-    start = std::chrono::steady_clock::now();
-    // The model is current (the accepted point was the last evaluated).
-    if (!EvaluateJacobians(false, &new_cost, &error)) throw Error(error);
-    summary.evaluate_seconds += SecondsSince(start);
-  }
-  summary.final_cost = cost;
-  summary.final_radius = radius;
-  return summary;
+  return SolveLevenbergMarquardt(this, options_, initial_radius);
 }
 
 NodeBlockSolver::NodeBlockSolver(FrameEnergy* energy, const NodeBlockSolverOptions& options)

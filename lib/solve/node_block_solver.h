@@ -12,6 +12,7 @@
 #include <string>
 
 #include "losses/frame_energy.h"
+#include "solve/levenberg_marquardt.h"
 
 namespace deepcap {
 
@@ -20,29 +21,19 @@ namespace deepcap {
 // (each iteration one product with the node-block H), stopped at a relative residual.
 enum class NodeBlockLinearSolver { kCholesky, kConjugateGradients };
 
-struct NodeBlockSolverOptions {
+// The Levenberg-Marquardt options (solve/levenberg_marquardt.h: at most 6 steps by default) and
+// the linear solver's.
+struct NodeBlockSolverOptions : LevenbergMarquardtOptions {
+  NodeBlockSolverOptions() { max_iterations = 6; }
   NodeBlockLinearSolver linear_solver = NodeBlockLinearSolver::kConjugateGradients;
   int max_cg_iterations = 100;
   // |H d + g| / |g| at which conjugate gradients stop. On 40 DDC test frames 3e-2 and 1e-2 give
   // the same accuracy as exact steps (AMVIoU within 0.05 points) with a third fewer iterations.
   double cg_tolerance = 3e-2;
-  int max_iterations = 6;  // linear solves (steps tried), as Ceres' max_num_iterations
-  double initial_trust_region_radius = 1e4;
-  double function_tolerance = 1e-6;  // relative cost change that ends the solve
-  double min_relative_decrease = 1e-3;
-  double min_lm_diagonal = 1e-6, max_lm_diagonal = 1e32;
 };
 
-struct NodeBlockSolverSummary {
-  int iterations = 0;  // steps tried
-  int successful_steps = 0;
-  int cg_iterations = 0;  // over all steps
-  double initial_cost = 0, final_cost = 0;
-  double final_radius = 0;  // the trust region at the end, a start for the next frame
-  // Seconds in the evaluations (model, functors and the assembly of the normal equations) and
-  // in the factorisations with their solves.
-  double evaluate_seconds = 0, linear_seconds = 0;
-};
+// inner_iterations: the conjugate gradients' iterations over all steps.
+using NodeBlockSolverSummary = LevenbergMarquardtSummary;
 
 class NodeBlockSolver final {
  public:

@@ -210,6 +210,15 @@ json.dump(r,open(sys.argv[2],'w'))" "$tmp/r1/report.json" "$tmp/shifted/report.j
     > "$tmp/export_infer.txt"
   check "export places infer's skeleton in the world" grep -q "centroids at most 0.0[0-9] mm" \
     "$tmp/export_infer.txt"
+  # mvbl --init: each frame from a prediction (infer's camera-relative DOFs folded into the world).
+  "$bin" mvbl --dataset="$tmp/seq" --init="$tmp/inf" --out="$tmp/init_inf" > "$tmp/init_inf.txt" 2>&1
+  check "mvbl --init from infer" grep -q "starts from the infer prediction" "$tmp/init_inf.txt"
+  check "mvbl --init fits every frame" python3 -c "import json,sys; f=json.load(open(sys.argv[1]))['frames']
+sys.exit(not (len(f) == 3 and all(v['status'] == 'fitted' for v in f.values())))" "$tmp/init_inf/report.json"
+  check "mvbl --init needs every frame" fails_with "expected every frame to fit; 2 missing \(1, 2\)" \
+    "$bin" mvbl --dataset="$tmp/seq" --init="$tmp/m0" --stages=pose --out="$tmp/init_m0"
+  check "mvbl --init names a missing folder" fails_with "$tmp/none: expected a prediction folder" \
+    "$bin" mvbl --dataset="$tmp/seq" --init="$tmp/none" --out="$tmp/init_none"
   # The ground truth scored as a prediction is perfect (AUC 100 x 30/31: nothing is below 0 mm).
   mkdir -p "$tmp/pred" "$tmp/empty"
   cp "$tmp/seq/gt/landmarks3d.json" "$tmp/seq/gt/meshes.meshes" "$tmp/pred/"
@@ -272,21 +281,20 @@ sys.exit(not ok)" "$1"
   # Frames 100 and 101 (numbers that are not positions), 3 cameras.
   "$bin" synth --recipe="$here/datasets/cmu_bcn_studio.json" --frames=100:102 --cameras=3 \
     --out="$tmp/num" > /dev/null 2>&1
-  # cam01 moved into the person: the landmarks behind it ended the fit ("frame 100: the keypoint
-  # term cannot be evaluated: a landmark is behind a camera"); they are left out and named.
+  # cam01 turned about its vertical axis to look away from the person, its detections kept: every
+  # landmark lies behind it (this once ended the fit: "frame 100: the keypoint term cannot be
+  # evaluated: a landmark is behind a camera"); they are left out and named.
   cp -r "$tmp/num" "$tmp/behind"
   python3 - "$tmp/behind" <<'PY'
 import json, sys
 seq = sys.argv[1]
-points = list(json.load(open(seq + "/gt/landmarks3d.json"))["100"].values())
-centre = [sum(p[i] for p in points) / len(points) for i in range(3)]
 lines = open(seq + "/calibration.calibration").read().split("\n")
 camera = None
 for i, line in enumerate(lines):
     if line.startswith("name"): camera = line.split()[1]
     if camera == "cam01" and line.strip().startswith("extrinsic"):
         v = [float(x) for x in line.split()[1:]]
-        for r in range(3): v[4 * r + 3] = -sum(v[4 * r + q] * centre[q] for q in range(3))
+        for q in range(4): v[q], v[8 + q] = -v[q], -v[8 + q]  # rows x and z of [R|t]: Ry(pi)
         lines[i] = "  extrinsic   " + " ".join(repr(x) for x in v)
 open(seq + "/calibration.calibration", "w").write("\n".join(lines))
 PY

@@ -59,7 +59,8 @@ const DdcClip& Clip() {
   return clip;
 }
 
-// Arg 0: pose stage only; 1: deformation stage only (from the true-ish pose of the pose stage).
+// Arg 0: pose stage only; 1: deformation stage only; 2: hand stage only (both from the pose of
+// the pose stage and the previous frame's deformation).
 void BM_MvblStageDdc14Cameras(benchmark::State& state) {
   if (!std::filesystem::exists(kDdc + "ddc.character")) {
     state.SkipWithError("shared DDC data not found");
@@ -67,16 +68,18 @@ void BM_MvblStageDdc14Cameras(benchmark::State& state) {
   }
   omp_set_num_threads(1);
   const DdcClip& clip = Clip();
-  const bool deformation = state.range(0) == 1;
+  const bool deformation = state.range(0) == 1, hands = state.range(0) == 2;
   MvblOptions options;
   MvblSolver poser(*clip.character, nullptr, clip.sequence->rig(), options);
   // Poses of all frames first, so the deformation stage's timing excludes the pose stage.
   std::vector<MvblFrameResult> poses;
   for (const FrameObservations& o : clip.observations)
     poses.push_back(poser.SolveFrame(o, poses.empty() ? nullptr : &poses.back()));
-  options.pose_stage = !deformation;
+  const bool graph = deformation || hands;
+  options.pose_stage = !graph;
   options.deformation_stage = deformation;
-  MvblSolver solver(*clip.character, deformation ? clip.graph.get() : nullptr, clip.sequence->rig(),
+  if (!hands) options.hand_iterations = 0;
+  MvblSolver solver(*clip.character, graph ? clip.graph.get() : nullptr, clip.sequence->rig(),
                     options);
   MvblFrameResult previous = solver.SolveFrame(clip.observations[0], &poses[0]);
   int f = 1;
@@ -84,12 +87,12 @@ void BM_MvblStageDdc14Cameras(benchmark::State& state) {
     MvblFrameResult start = poses[f];
     start.node_euler = previous.node_euler;
     start.node_translation = previous.node_translation;
-    if (!deformation) start = previous;
+    if (!graph) start = previous;
     previous = solver.SolveFrame(clip.observations[f], &start);
     f = f + 1 < kFrames ? f + 1 : 1;
   }
 }
-BENCHMARK(BM_MvblStageDdc14Cameras)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MvblStageDdc14Cameras)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // What `deepcap mvbl` does per frame besides the stages: one frame's observations read as the
 // deformation stage needs them (14 masks decoded, their distance fields, the detections).

@@ -8,9 +8,9 @@
 #include <Eigen/SparseCore>
 #include <random>
 
-#include "losses/ddc_frame_scene.h"
 #include "losses/frame_energy.h"
 #include "losses/loss_terms.h"
+#include "solve/ddc_scene_fixture.h"
 
 namespace deepcap {
 namespace {
@@ -54,15 +54,7 @@ Eigen::VectorXd NodeValues(const Stage& stage) {
   return x;
 }
 
-class NodeBlockSolverTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    omp_set_num_threads(1);
-    scene_ = testing::DdcFrameScene::Get();
-    if (!scene_) GTEST_SKIP() << "shared DDC data not found (../shared/data/ddc)";
-  }
-  const testing::DdcFrameScene* scene_ = nullptr;
-};
+using NodeBlockSolverTest = testing::DdcFrameSceneTest;
 
 // The assembled normal equations are those of Ceres' own Jacobian of the same problem (robust
 // loss corrector included), at a deformed point where every term is active.
@@ -128,7 +120,7 @@ TEST_F(NodeBlockSolverTest, FollowsCeresLevenbergMarquardt) {
     NodeBlockSolverOptions conjugate;
     conjugate.max_iterations = iterations;
     const NodeBlockSolverSummary inexact = NodeBlockSolver(cg.energy.get(), conjugate).Solve();
-    EXPECT_GT(inexact.cg_iterations, 0);
+    EXPECT_GT(inexact.inner_iterations, 0);
     EXPECT_LT(inexact.final_cost, summary.initial_cost);
     EXPECT_NEAR(inexact.final_cost, summary.final_cost, 0.02 * summary.final_cost);
   }
