@@ -42,18 +42,34 @@ void FrameState::UpdatePoseDerivatives() {
   if (!graph_) return;
   using Jet = ceres::Jet<double, 8>;
   const int num_dofs = NumDofs(), num_nodes = graph_->NumNodes();
-  std::vector<int> all;
-  if (derivative_dofs_.empty()) {
-    for (int d = 0; d < num_dofs; ++d) all.push_back(d);
+  const Skin& skin = character_.skin;
+  if (derivative_layout_.empty()) {
+    derivative_columns_ = derivative_dofs_;
+    if (derivative_columns_.empty())
+      for (int d = 0; d < num_dofs; ++d) derivative_columns_.push_back(d);
+    // Joints the DOFs drive, with their descendants (parents come before their children); the
+    // bones on them; the nodes whose template vertex any of those bones skins.
+    const Skeleton& skeleton = character_.skeleton;
+    std::vector<bool> moved(skeleton.NumJoints(), false);
+    for (int d : derivative_columns_)
+      for (const DofJoint& dj : skeleton.dofs[d].joints)
+        moved[dj.joint] = moved[dj.joint] || dj.weight;
+    for (int j = 0; j < skeleton.NumJoints(); ++j)
+      if (skeleton.joints[j].parent >= 0 && moved[skeleton.joints[j].parent]) moved[j] = true;
+    derivative_layout_.assign(num_nodes, false);
+    for (int k = 0; k < num_nodes; ++k) {
+      const int v = graph_->node_vertex[k];
+      for (int i = skin.vertex_begin[v]; i < skin.vertex_begin[v + 1]; ++i)
+        if (moved[skin.bone_joint[skin.influence_bone[i]]]) derivative_layout_[k] = true;
+    }
+    node_skinning_jacobian_.resize(num_nodes);
+    for (auto& j : node_skinning_jacobian_) j.setZero(12, num_dofs);  // unwritten entries stay 0
   }
-  const std::vector<int>& wanted = derivative_dofs_.empty() ? all : derivative_dofs_;
-  node_skinning_jacobian_.resize(num_nodes);
-  for (auto& j : node_skinning_jacobian_) j.setZero(12, num_dofs);
+  const std::vector<int>& wanted = derivative_columns_;
   std::vector<Jet> dofs_jet(num_dofs);
   std::vector<RigidTransform<Jet>> world_from_joint, bones;
   std::vector<DualQuaternion<Jet>> bone_dqs;
   const RigidTransform<Jet> world_from_model = world_from_model_.Cast<Jet>();
-  const Skin& skin = character_.skin;
   const double* dofs = parameters_.dofs_block();
   for (size_t first = 0; first < wanted.size(); first += 8) {
     for (int d = 0; d < num_dofs; ++d) dofs_jet[d] = Jet(dofs[d]);
@@ -63,6 +79,7 @@ void FrameState::UpdatePoseDerivatives() {
     ComputeBoneTransforms(skin, world_from_joint, layer_->rest_joint_from_world(), &bones);
     ComputeBoneDualQuaternions(bones, &bone_dqs);
     for (int k = 0; k < num_nodes; ++k) {
+      if (!derivative_layout_[k]) continue;
       const RigidTransform<Jet> s =
           world_from_model * BlendDualQuaternions(skin, graph_->node_vertex[k], bone_dqs);
       Eigen::Matrix<double, 12, Eigen::Dynamic>& j = node_skinning_jacobian_[k];
@@ -80,10 +97,12 @@ void FrameState::UpdatePoseDerivatives() {
 
 void FrameState::AddNodePointJacobian(int k, double w, const Eigen::Vector3d& y,
                                       Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian) const {
+  if (!derivative_layout_[k]) return;  // no derivative DOF moves node k
   const Eigen::Matrix<double, 12, Eigen::Dynamic>& j = node_skinning_jacobian_[k];
-  for (int r = 0; r < 3; ++r) {
-    jacobian->row(r) +=
-        w * (y[0] * j.row(r) + y[1] * j.row(r + 3) + y[2] * j.row(r + 6) + j.row(9 + r));
+  for (int d : derivative_columns_) {
+    for (int r = 0; r < 3; ++r)
+      (*jacobian)(r, d) +=
+          w * (y[0] * j(r, d) + y[1] * j(r + 3, d) + y[2] * j(r + 6, d) + j(9 + r, d));
   }
 }
 

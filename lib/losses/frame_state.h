@@ -69,7 +69,10 @@ class FrameState final : public ceres::EvaluationCallback {
   }
   const RigidTransformd& world_from_model() const { return world_from_model_; }
   // The DOFs whose pose derivatives are computed (all when empty; the others get zero).
-  void SetDerivativeDofs(const std::vector<int>& dofs) { derivative_dofs_ = dofs; }
+  void SetDerivativeDofs(const std::vector<int>& dofs) {
+    derivative_dofs_ = dofs;
+    derivative_layout_.clear();
+  }
 
   // Re-evaluates the model at the current parameters.
   void Update();
@@ -129,6 +132,11 @@ class FrameState final : public ceres::EvaluationCallback {
   std::vector<Eigen::Vector3d> vertex_skinning_t_;
   // Per node, 12 x NumDofs: rows 0-8 dR_sk,k (column-major), rows 9-11 dt_sk,k.
   std::vector<Eigen::Matrix<double, 12, Eigen::Dynamic>> node_skinning_jacobian_;
+  // The DOFs whose derivatives are computed, and per node whether its skinning depends on any
+  // of them (a hand DOF moves few nodes: the others' derivatives stay zero, never computed).
+  // Empty until the first UpdatePoseDerivatives after SetDerivativeDofs.
+  std::vector<int> derivative_columns_;
+  std::vector<bool> derivative_layout_;
   bool pose_derivatives_current_ = false;
   SilhouetteBoundaries boundaries_;
   ContourPulls pulls_;

@@ -16,6 +16,7 @@
 #include "losses/energy_pool.h"
 #include "losses/keypoint_scene.h"
 #include "losses/pose_prior_term.h"
+#include "losses/silhouette_term.h"
 
 namespace deepcap {
 namespace {
@@ -216,6 +217,32 @@ TEST_F(FrameEnergyTest, JointRefinementGradientMatchesCentralDifferences) {
   std::vector<int> entries = DeformationEntries(energy.get(), dofs + 3);
   for (int i : {0, 4, 9, dofs, dofs + 1, dofs + 2}) entries.push_back(i);
   ExpectGradientMatches(energy.get(), kAllGroups, entries, 20, &rng);
+}
+
+// MVBL's hand stage: L_sil of a subset of the vertices, coupled to the pose, with pose
+// derivatives for some DOFs only (the others' gradient entries are 0 by design).
+TEST_F(FrameEnergyTest, SilhouettePoseGradientOfSomeDofsMatchesCentralDifferences) {
+  std::mt19937 rng(6);
+  Eigen::Vector3d t;
+  const FrameObservations observations = Sample(&rng, -1, 3.0, &t);
+  SilhouetteTermOptions silhouette;
+  silhouette.couple_pose = true;
+  silhouette.rows = 4;
+  for (int v = 0; v < character().mesh.NumVertices(); v += 2) silhouette.vertices.push_back(v);
+  std::vector<std::unique_ptr<EnergyTerm>> terms;
+  terms.push_back(std::make_unique<SilhouetteTerm>(silhouette));
+  FrameEnergy energy(character(), graph(), rig(), observations, std::move(terms),
+                     StateOptions(LossLayout()));
+  EXPECT_EQ(energy.NumResidualBlocks(), static_cast<int>(silhouette.vertices.size()));
+  std::vector<int> derivative, other;
+  for (int d = 0; d < character().skeleton.NumDofs(); ++d)
+    (character().skeleton.dofs[d].has_limits && d % 3 == 0 ? derivative : other).push_back(d);
+  energy.state().SetDerivativeDofs(derivative);
+  Perturb(&rng, t, &energy);
+  ExpectGradientMatches(&energy, kDofsGroup, derivative, 0, &rng);
+  Eigen::VectorXd gradient;
+  energy.Evaluate(kDofsGroup, &gradient);
+  for (int d : other) EXPECT_EQ(gradient[d], 0.0) << "dof " << d;
 }
 
 TEST_F(FrameEnergyTest, PoseTrainingGradientMatchesCentralDifferences) {

@@ -8,10 +8,12 @@
 #include <limits>
 
 #include "eval/surface_metrics.h"
+#include "eval/vertex_error.h"
 #include "io/character_io.h"
 #include "io/mesh_io.h"
 #include "io/points_json.h"
 #include "io/sequence.h"
+#include "io/skeletool_meshes.h"
 #include "layers/deformation_layer.h"
 #include "model/kinematics.h"
 #include "render/rasterizer.h"
@@ -166,6 +168,45 @@ TEST(Mvbl, JointRefinementLowersTheJointEnergy) {
     EXPECT_GT(iou_refined, iou_stages + 0.05) << "frame " << frame;
     previous = std::make_unique<MvblFrameResult>(result);
   }
+}
+
+// The hand stage moves only the DOFs no landmark moves, and brings the hands closer to the true
+// surface (the pose stage leaves them where the previous frame had them: the rest pose here).
+TEST(Mvbl, HandStageFitsTheHandsToTheSilhouettes) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const SmallDdcScene scene =
+      LoadScene(testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl_hands"), 8, 1.0));
+  MvblOptions options;
+  options.hand_iterations = 0;
+  MvblSolver without(scene.character, &scene.graph, scene.sequence.rig(), options);
+  options.hand_iterations = MvblOptions().hand_iterations;
+  ASSERT_GT(options.hand_iterations, 0);
+  MvblSolver with(scene.character, &scene.graph, scene.sequence.rig(), options);
+  const MeshSequence truth = ReadSkeletoolMeshes(scene.sequence.GroundTruthMeshesPath());
+  ASSERT_EQ(truth.frame_ids.front(), 40);
+  const std::vector<int> hands = HandVertices(scene.character);
+  ASSERT_GT(hands.size(), 100u);
+  const FrameObservations observations = ReadObservations(scene, 40);
+  const MvblFrameResult a = without.SolveFrame(observations, nullptr);
+  const MvblFrameResult b = with.SolveFrame(observations, nullptr);
+  EXPECT_EQ(a.hand_iterations, 0);
+  EXPECT_GT(b.hand_iterations, 1);
+  int moved = 0;
+  for (int d = 0; d < a.dofs.size(); ++d) moved += b.dofs[d] != a.dofs[d];
+  EXPECT_GT(moved, 2);
+  // The DOFs it moves drive no landmark: the landmarks are the pose stage's.
+  const std::vector<Eigen::Vector3d> la = without.Landmarks(a), lb = with.Landmarks(b);
+  for (size_t m = 0; m < la.size(); ++m) EXPECT_LT((la[m] - lb[m]).norm(), 1e-9) << m;
+  const auto hand_error = [&](const std::vector<Eigen::Vector3d>& surface) {
+    double sum = 0;
+    for (int v : hands) sum += (surface[v] - truth.frames[0][v]).norm();
+    return sum / hands.size();
+  };
+  const double error_without = hand_error(without.Surface(a));
+  const double error_with = hand_error(with.Surface(b));
+  std::printf("hand stage: hand vertices %.1f -> %.1f mm from the truth\n", error_without,
+              error_with);
+  EXPECT_LT(error_with, 0.8 * error_without);
 }
 
 // Issue 15: degenerate footage. The pose stage alone (no graph) keeps these tests fast.
