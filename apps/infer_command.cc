@@ -1,10 +1,11 @@
 // deepcap infer --run=RUN [--defnet=RUN_D] --dataset=SEQ [--input_camera=NAME]
-// [--frames=a:b[:step]]
+// [--frames=a:b[:step]] [--batch=N]
 //   --out=PRED
 //   [--smooth=N] [--smooth_filter=gaussian|one_euro] [--smooth_online] [--one_euro=F,B,D]
 // Monocular capture with a trained PoseNet (lib/learn/posenet_inference.h): writes
 // landmarks3d.json, meshes.meshes, motion.motion and report.json, which `deepcap eval` reads; with
 // a DefNet run the meshes are deformed and deformation.json holds A, T.
+#include <algorithm>
 #include <iostream>
 #include <stdexcept>
 
@@ -33,6 +34,7 @@ DECLARE_string(out);
 DECLARE_int32(threads);
 DECLARE_string(device);
 DECLARE_string(defnet);
+DECLARE_int32(batch);
 
 namespace deepcap {
 
@@ -47,6 +49,8 @@ int RunInfer() {
   options.device = FLAGS_device;
   options.use_masks = FLAGS_use_masks;
   options.defnet = FLAGS_defnet;
+  if (FLAGS_batch < 0) throw Error("--batch: expected 0 (one frame) or a frame count");
+  options.batch = std::max(1, FLAGS_batch);
   if (FLAGS_smooth < 0) throw Error("--smooth: expected 0 (off) or a frame count");
   options.smooth = FLAGS_smooth > 0;
   options.smoothing.filter = ParseSmoothingFilter(FLAGS_smooth_filter);

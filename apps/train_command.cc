@@ -38,7 +38,9 @@ DEFINE_string(backbone, "resnet18", "resnet18, resnet34 or resnet50");
 DEFINE_int32(width, 64, "the backbone's first channel count (64: the standard networks)");
 DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the paper's)");
 DEFINE_int32(iterations, 0, "training iterations (0: 4000 for posenet, 1500 for defnet)");
-DEFINE_int32(batch, 0, "samples per iteration (0: 32 for posenet, 16 for defnet)");
+DEFINE_int32(batch, 0,
+             "train: samples per iteration (0: 32 for posenet, 16 for defnet); infer: frames per "
+             "forward pass, for offline footage (0: 1; the same predictions to float rounding)");
 DEFINE_double(lr, 1e-4, "Adam's learning rate");
 DEFINE_string(lr_schedule, "cosine", "constant, or cosine (down to 1% of --lr over the run)");
 DEFINE_string(landmark_schedule, "0,300,600",

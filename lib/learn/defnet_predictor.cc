@@ -58,13 +58,42 @@ void DefNetPredictor::Predict(const cv::Mat& crop, std::vector<double>* node_eul
 
 double DefNetPredictor::Deform(MonocularPose* pose, std::vector<double>* node_euler,
                                std::vector<double>* node_translation) {
+  std::vector<std::vector<double>> eulers, translations;
+  const double ms = DeformAll({pose}, &eulers, &translations);
+  *node_euler = std::move(eulers[0]);
+  *node_translation = std::move(translations[0]);
+  return ms;
+}
+
+double DefNetPredictor::DeformAll(const std::vector<MonocularPose*>& poses,
+                                  std::vector<std::vector<double>>* node_euler,
+                                  std::vector<std::vector<double>>* node_translation) {
+  node_euler->assign(poses.size(), {});
+  node_translation->assign(poses.size(), {});
+  if (poses.empty()) return 0;
   const auto start = std::chrono::steady_clock::now();
-  Predict(pose->crop, node_euler, node_translation);
-  pose->vertices_in_world = PosedSurface(character_, layer_.get(), pose->dofs,
-                                         Eigen::Vector3d::Zero(), *node_euler, *node_translation);
-  for (Eigen::Vector3d& v : pose->vertices_in_world)
-    v = pose->world_from_model * v + pose->translation;
-  return MillisecondsSince(start);
+  torch::Tensor out;
+  {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> inputs;
+    for (const MonocularPose* pose : poses) inputs.push_back(CropToInput(pose->crop));
+    out = network_->net->forward(torch::stack(inputs).to(network_->device))
+              .to(torch::kCPU, torch::kDouble)
+              .contiguous();
+  }
+  const int n = 3 * graph_.NumNodes();
+  for (size_t p = 0; p < poses.size(); ++p) {
+    const double* v = out.data_ptr<double>() + p * 2 * n;
+    (*node_euler)[p].assign(v, v + n);
+    (*node_translation)[p].assign(v + n, v + 2 * n);
+    MonocularPose& pose = *poses[p];
+    pose.vertices_in_world =
+        PosedSurface(character_, layer_.get(), pose.dofs, Eigen::Vector3d::Zero(), (*node_euler)[p],
+                     (*node_translation)[p]);
+    for (Eigen::Vector3d& x : pose.vertices_in_world)
+      x = pose.world_from_model * x + pose.translation;
+  }
+  return MillisecondsSince(start) / static_cast<double>(poses.size());
 }
 
 }  // namespace deepcap

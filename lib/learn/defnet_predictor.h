@@ -37,6 +37,11 @@ class DefNetPredictor {
   // returns the milliseconds taken (network and deformation layer).
   double Deform(MonocularPose* pose, std::vector<double>* node_euler,
                 std::vector<double>* node_translation);
+  // Deform for several poses with one forward pass; A, T per pose; returns the milliseconds per
+  // pose.
+  double DeformAll(const std::vector<MonocularPose*>& poses,
+                   std::vector<std::vector<double>>* node_euler,
+                   std::vector<std::vector<double>>* node_translation);
 
  private:
   struct Network;

@@ -16,6 +16,9 @@ Eigen::VectorXd MeanTrainingPose(const Character& character, const Rig& rig,
   if (frames.empty() || max_frames < 1) return rest;
   MvblOptions options;
   options.deformation_stage = false;
+  // Ceres' solver, as when the training runs of record were made: the dense one lands elsewhere
+  // along the flat directions of the pose, and the head's start (hence every run) would change.
+  options.pose_solver = MvblPoseSolver::kCeres;
   MvblSolver solver(character, nullptr, rig, options);
   const int count = std::min<int>(max_frames, frames.size());
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(rest.size());

@@ -87,72 +87,100 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
   std::vector<FramePrediction> predictions(frames.size());
   int first_predicted = -1;
   std::vector<int> degenerate;
-  for (size_t f = 0; f < frames.size(); ++f) {
-    const int frame = frames[f];
-    FramePrediction& prediction = predictions[f];
-    MonocularPose& pose = prediction.pose;
-    std::vector<std::string> warnings;
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<Eigen::Vector3d> detections = sequence.ReadLandmarkDetections(
-        camera, frame, character.landmarks, -1, MissingKeypoints::kNoDetection, &degenerate);
-    for (int m : degenerate)
-      warnings.push_back("invalid_keypoint:" + cam.name + "/landmark " + std::to_string(m));
-    const bool masked =
-        options.use_masks && std::filesystem::exists(sequence.MaskPath(camera, frame));
-    const cv::Mat image = sequence.ReadImage(camera, frame);
-    cv::Mat mask = masked ? sequence.ReadMask(camera, frame) : cv::Mat();
-    if (masked && cv::countNonZero(mask) == 0) {
-      // The segmentation lost the person (or the person left the view): a mask would black out
-      // the whole crop, so the crop keeps its background.
-      warnings.push_back("empty_mask:" + cam.name);
-      mask = cv::Mat();
+  // Frames in batches of options.batch: read and crop each, PoseNet (and DefNet) on the batch's
+  // crops in one forward pass, then each frame's alignment, skinning and checks.
+  const int batch = std::max(1, options.batch);
+  for (size_t begin = 0; begin < frames.size(); begin += batch) {
+    const size_t end = std::min(frames.size(), begin + batch);
+    std::vector<std::vector<std::string>> warnings(end - begin);
+    std::vector<std::vector<Eigen::Vector3d>> detections(end - begin);
+    std::vector<bool> predicted(end - begin, false);
+    std::vector<MonocularPose*> cropped;
+    for (size_t f = begin; f < end; ++f) {
+      const int frame = frames[f];
+      MonocularPose& pose = predictions[f].pose;
+      std::vector<std::string>& warned = warnings[f - begin];
+      const auto start = std::chrono::steady_clock::now();
+      detections[f - begin] = sequence.ReadLandmarkDetections(
+          camera, frame, character.landmarks, -1, MissingKeypoints::kNoDetection, &degenerate);
+      for (int m : degenerate)
+        warned.push_back("invalid_keypoint:" + cam.name + "/landmark " + std::to_string(m));
+      const bool masked =
+          options.use_masks && std::filesystem::exists(sequence.MaskPath(camera, frame));
+      const cv::Mat image = sequence.ReadImage(camera, frame);
+      cv::Mat mask = masked ? sequence.ReadMask(camera, frame) : cv::Mat();
+      if (masked && cv::countNonZero(mask) == 0) {
+        // The segmentation lost the person (or the person left the view): a mask would black
+        // out the whole crop, so the crop keeps its background.
+        warned.push_back("empty_mask:" + cam.name);
+        mask = cv::Mat();
+      }
+      predictions[f].report["read_ms"] = MillisecondsSince(start);
+      int usable = 0;
+      for (const Eigen::Vector3d& d : detections[f - begin])
+        usable += d.allFinite() && d[2] >= kMinKeypointConfidence;
+      // One ray leaves the depth to the alignment's regularisation: t is a guess along it.
+      if (usable == 1) warned.push_back("one_detection:" + cam.name);
+      predicted[f - begin] = predictor.Crop(image, mask, detections[f - begin], &pose);
+      if (predicted[f - begin]) cropped.push_back(&pose);
     }
-    const double read_ms = MillisecondsSince(start);
-    int usable = 0;
-    for (const Eigen::Vector3d& d : detections)
-      usable += d.allFinite() && d[2] >= kMinKeypointConfidence;
-    // One ray leaves the depth to the alignment's regularisation: t is a guess along it.
-    if (usable == 1) warnings.push_back("one_detection:" + cam.name);
-    bool predicted = predictor.Predict(cam, image, mask, detections, &pose);
-    if (!predicted) warnings.push_back("no_detections");
-    if (predicted && !IsFinite(pose)) {
-      predicted = false;
-      warnings.push_back("non_finite_prediction");
-    }
-    if (predicted) {
+    predictor.Regress(cropped);
+    std::vector<MonocularPose*> placed;
+    std::vector<size_t> placed_frames;
+    for (size_t f = begin; f < end; ++f) {
+      MonocularPose& pose = predictions[f].pose;
+      std::vector<std::string>& warned = warnings[f - begin];
+      if (!predicted[f - begin]) {
+        warned.push_back("no_detections");
+        continue;
+      }
+      predictor.Place(cam, detections[f - begin], &pose);
+      if (!IsFinite(pose)) {
+        predicted[f - begin] = false;
+        warned.push_back("non_finite_prediction");
+        continue;
+      }
       // The one camera's alignment fits lines, not rays: a landmark can land behind the camera.
       for (int m = 0; m < character.landmarks.Size(); ++m)
         if (cam.Depth(pose.landmarks_in_world[m]) <= 0)
-          warnings.push_back("behind_camera:" + cam.name + "/landmark " + std::to_string(m));
+          warned.push_back("behind_camera:" + cam.name + "/landmark " + std::to_string(m));
+      placed.push_back(&pose);
+      placed_frames.push_back(f);
     }
     double defnet_ms = 0;
-    if (predicted && defnet) {
-      std::vector<double> node_euler, node_translation;
-      defnet_ms = defnet->Deform(&pose, &node_euler, &node_translation);
-      NodeDeformation& d = prediction.deformation;
-      d.euler = Eigen::Map<const Eigen::VectorXd>(node_euler.data(), node_euler.size());
-      d.translation =
-          Eigen::Map<const Eigen::VectorXd>(node_translation.data(), node_translation.size());
-      if (!IsFinite(pose) || !d.euler.allFinite() || !d.translation.allFinite()) {
-        predicted = false;
-        warnings.push_back("non_finite_deformation");
+    if (defnet && !placed.empty()) {
+      std::vector<std::vector<double>> eulers, translations;
+      defnet_ms = defnet->DeformAll(placed, &eulers, &translations);
+      for (size_t p = 0; p < placed.size(); ++p) {
+        const size_t f = placed_frames[p];
+        NodeDeformation& d = predictions[f].deformation;
+        d.euler = Eigen::Map<const Eigen::VectorXd>(eulers[p].data(), eulers[p].size());
+        d.translation =
+            Eigen::Map<const Eigen::VectorXd>(translations[p].data(), translations[p].size());
+        if (!IsFinite(*placed[p]) || !d.euler.allFinite() || !d.translation.allFinite()) {
+          predicted[f - begin] = false;
+          warnings[f - begin].push_back("non_finite_deformation");
+        }
       }
     }
-    pose.crop.release();  // only DefNet reads it
-    nlohmann::json& report = prediction.report;
-    report["read_ms"] = read_ms;
-    if (predicted) {
-      prediction.predicted = true;
-      if (first_predicted < 0) first_predicted = static_cast<int>(f);
-      report["status"] = "predicted";
-      report["crop_ms"] = pose.crop_ms;
-      report["network_ms"] = pose.network_ms;
-      report["alignment_skinning_ms"] = pose.alignment_skinning_ms;
-      if (defnet) report["defnet_ms"] = defnet_ms;
+    for (size_t f = begin; f < end; ++f) {
+      FramePrediction& prediction = predictions[f];
+      MonocularPose& pose = prediction.pose;
+      pose.crop.release();  // only DefNet reads it
+      nlohmann::json& report = prediction.report;
+      if (predicted[f - begin]) {
+        prediction.predicted = true;
+        if (first_predicted < 0) first_predicted = static_cast<int>(f);
+        report["status"] = "predicted";
+        report["crop_ms"] = pose.crop_ms;
+        report["network_ms"] = pose.network_ms;
+        report["alignment_skinning_ms"] = pose.alignment_skinning_ms;
+        if (defnet) report["defnet_ms"] = defnet_ms;
+      }
+      report["warnings"] = warnings[f - begin];
+      if ((f + 1) % 20 == 0 || f + 1 == frames.size())
+        progress << "infer: " << f + 1 << "/" << frames.size() << " frames\n";
     }
-    report["warnings"] = warnings;
-    if ((f + 1) % 20 == 0 || f + 1 == frames.size())
-      progress << "infer: " << f + 1 << "/" << frames.size() << " frames\n";
   }
   if (first_predicted < 0)
     throw Error("infer: no frame of " + options.dataset + " has a usable detection in camera " +

@@ -43,7 +43,10 @@ struct PoseNetInferenceOptions {
   int threads = 0;           // 0: all cores
   std::string device = "cpu";
   bool use_masks = true;  // remove the crop's background with the sequence's masks, if any
-  bool smooth = false;    // filter the output over time with `smoothing`
+  // Frames per forward pass (offline footage: fewer, larger passes); the outputs are those of
+  // one frame at a time, to float rounding.
+  int batch = 1;
+  bool smooth = false;  // filter the output over time with `smoothing`
   TemporalFilterOptions smoothing;
 };
 

@@ -42,23 +42,46 @@ PoseNetPredictor::~PoseNetPredictor() = default;
 bool PoseNetPredictor::Predict(const Camera& camera, const cv::Mat& image, const cv::Mat& mask,
                                const std::vector<Eigen::Vector3d>& detections,
                                MonocularPose* pose) {
-  auto start = std::chrono::steady_clock::now();
+  if (!Crop(image, mask, detections, pose)) return false;
+  Regress({pose});
+  Place(camera, detections, pose);
+  return true;
+}
+
+bool PoseNetPredictor::Crop(const cv::Mat& image, const cv::Mat& mask,
+                            const std::vector<Eigen::Vector3d>& detections,
+                            MonocularPose* pose) const {
+  const auto start = std::chrono::steady_clock::now();
   CropBox box;
   if (!CropAroundDetections(detections, margin_, kMinKeypointConfidence, &box)) return false;
   pose->crop = CropImage(image, mask, box, input_);
-  const cv::Mat& crop = pose->crop;
   pose->crop_ms = MillisecondsSince(start);
-  start = std::chrono::steady_clock::now();
+  return true;
+}
+
+void PoseNetPredictor::Regress(const std::vector<MonocularPose*>& poses) {
+  if (poses.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
   torch::NoGradGuard no_grad;
-  const torch::Tensor out =
-      network_->net->forward(CropToInput(crop).unsqueeze(0).to(network_->device))
-          .to(torch::kCPU, torch::kDouble)
-          .contiguous();
-  pose->network_ms = MillisecondsSince(start);
-  start = std::chrono::steady_clock::now();
-  pose->dofs = character_.rest_dofs;
-  const double* values = out.data_ptr<double>();
-  for (size_t j = 0; j < regressed_.size(); ++j) pose->dofs[regressed_[j]] = values[j];
+  std::vector<torch::Tensor> inputs;
+  for (const MonocularPose* pose : poses) inputs.push_back(CropToInput(pose->crop));
+  const torch::Tensor out = network_->net->forward(torch::stack(inputs).to(network_->device))
+                                .to(torch::kCPU, torch::kDouble)
+                                .contiguous();
+  const double ms = MillisecondsSince(start) / static_cast<double>(poses.size());
+  const int width = static_cast<int>(out.size(1));
+  for (size_t p = 0; p < poses.size(); ++p) {
+    MonocularPose& pose = *poses[p];
+    pose.network_ms = ms;
+    pose.dofs = character_.rest_dofs;
+    const double* values = out.data_ptr<double>() + p * width;
+    for (size_t j = 0; j < regressed_.size(); ++j) pose.dofs[regressed_[j]] = values[j];
+  }
+}
+
+void PoseNetPredictor::Place(const Camera& camera, const std::vector<Eigen::Vector3d>& detections,
+                             MonocularPose* pose) const {
+  const auto start = std::chrono::steady_clock::now();
   pose->world_from_model = ModelFrameOfCamera(camera);
   Rig single;
   single.cameras.push_back(camera);
@@ -69,7 +92,6 @@ bool PoseNetPredictor::Predict(const Camera& camera, const cv::Mat& image, const
   for (Eigen::Vector3d& v : pose->vertices_in_world)
     v = pose->world_from_model * v + pose->translation;
   pose->alignment_skinning_ms = MillisecondsSince(start);
-  return true;
 }
 
 }  // namespace deepcap

@@ -45,6 +45,15 @@ class PoseNetPredictor {
   bool Predict(const Camera& camera, const cv::Mat& image, const cv::Mat& mask,
                const std::vector<Eigen::Vector3d>& detections, MonocularPose* pose);
 
+  // Predict's three steps, for batches of frames (offline footage): the crop (false when no
+  // detection is usable); PoseNet on the poses' crops in one forward pass (their DOFs; each
+  // network_ms is the batch's time over its size); the alignment and skinning of one pose.
+  bool Crop(const cv::Mat& image, const cv::Mat& mask,
+            const std::vector<Eigen::Vector3d>& detections, MonocularPose* pose) const;
+  void Regress(const std::vector<MonocularPose*>& poses);
+  void Place(const Camera& camera, const std::vector<Eigen::Vector3d>& detections,
+             MonocularPose* pose) const;
+
  private:
   struct Network;
   const Character& character_;

@@ -206,6 +206,11 @@ json.dump(r,open(sys.argv[2],'w'))" "$tmp/r1/report.json" "$tmp/shifted/report.j
   "$bin" train --net=posenet --dataset="$tmp/seq" --out="$tmp/run" --iterations=2 --batch=2 \
     --checkpoint_every=2 > /dev/null 2>&1
   "$bin" infer --run="$tmp/run" --dataset="$tmp/seq" --out="$tmp/inf" > /dev/null 2>&1
+  "$bin" infer --run="$tmp/run" --dataset="$tmp/seq" --batch=2 --out="$tmp/inf_batch" > /dev/null 2>&1
+  check "infer --batch predicts as one frame at a time" python3 -c "import json,sys
+a, b = (json.load(open(d + '/landmarks3d.json')) for d in sys.argv[1:])
+sys.exit(not (a.keys() == b.keys() and len(a) == 3 and all(abs(p - q) < 1e-3 for f in a
+    for k in a[f] for p, q in zip(a[f][k], b[f][k]))))" "$tmp/inf" "$tmp/inf_batch"
   "$bin" export --prediction="$tmp/inf" --character="$bcn" --format=bvh --out="$tmp/exp/inf.bvh" \
     > "$tmp/export_infer.txt"
   check "export places infer's skeleton in the world" grep -q "centroids at most 0.0[0-9] mm" \

@@ -197,6 +197,9 @@ void BM_DefNetSampleDistanceFields(benchmark::State& state) {
 }
 BENCHMARK(BM_DefNetSampleDistanceFields)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Monocular capture per frame, end to end from the image: crop, PoseNet, alignment and skinning
+// (and DefNet with the deformation layer). Args: DefNet (0/1), the ResNet depth, the input size
+// and the frames per forward pass (infer --batch).
 void BM_MonocularFrame(benchmark::State& state) {
   const testing::DdcFrameScene* scene = testing::DdcFrameScene::Get();
   if (!scene) {
@@ -206,6 +209,12 @@ void BM_MonocularFrame(benchmark::State& state) {
   torch::set_num_threads(std::max(1u, std::thread::hardware_concurrency()));
   KeepFreedHeapForReuse();
   const Character& character = *scene->character;
+  const int depth = static_cast<int>(state.range(1)), input = static_cast<int>(state.range(2));
+  const int batch = static_cast<int>(state.range(3));
+  const ResNetDepth resnet = depth == 50   ? ResNetDepth::k50
+                             : depth == 34 ? ResNetDepth::k34
+                                           : ResNetDepth::k18;
+  const std::string backbone = "resnet" + std::to_string(depth);
   const std::string run = testing::TempDir("learn_benchmark_run");
   const std::vector<int> regressed = RegressedDofs(character.skeleton);
   WriteJsonFile(
@@ -213,9 +222,8 @@ void BM_MonocularFrame(benchmark::State& state) {
       {{"net", "posenet"},
        {"regressed_dofs", regressed},
        {"options",
-        {{"backbone", "resnet18"}, {"width", 64}, {"input", 128}, {"crop_margin", 0.2}}}});
-  torch::save(PoseNet(ResNetDepth::k18, 64, std::vector<double>(regressed.size(), 0.0)),
-              run + "/posenet.pt");
+        {{"backbone", backbone}, {"width", 64}, {"input", input}, {"crop_margin", 0.2}}}});
+  torch::save(PoseNet(resnet, 64, std::vector<double>(regressed.size(), 0.0)), run + "/posenet.pt");
   PoseNetPredictor predictor(character, run);
   std::unique_ptr<DefNetPredictor> defnet;
   if (state.range(0)) {  // DefNet on the same crop, the 852-node graph
@@ -223,14 +231,13 @@ void BM_MonocularFrame(benchmark::State& state) {
     WriteEmbeddedGraph(defnet_run + "/graph.json", *scene->graph);
     WriteJsonFile(defnet_run + "/run.json", {{"net", "defnet"},
                                              {"num_nodes", scene->graph->NumNodes()},
-                                             {"backbone", "resnet18"},
+                                             {"backbone", backbone},
                                              {"width", 64},
-                                             {"input", 128},
+                                             {"input", input},
                                              {"crop_margin", 0.2}});
-    torch::save(DefNet(ResNetDepth::k18, 64, scene->graph->NumNodes()), defnet_run + "/defnet.pt");
+    torch::save(DefNet(resnet, 64, scene->graph->NumNodes()), defnet_run + "/defnet.pt");
     defnet = std::make_unique<DefNetPredictor>(character, defnet_run);
   }
-  std::vector<double> node_euler, node_translation;
   const Camera& camera = scene->rig->cameras[0];
   std::vector<Eigen::Vector3d> detections;
   for (const Eigen::Vector3d& l : testing::PosedLandmarks(character, scene->pose)) {
@@ -240,23 +247,43 @@ void BM_MonocularFrame(benchmark::State& state) {
   cv::Mat image(camera.height, camera.width, CV_8UC3), mask(camera.height, camera.width, CV_8U);
   cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
   mask.setTo(255);
-  MonocularPose pose;
+  std::vector<MonocularPose> poses(batch);
+  std::vector<MonocularPose*> pointers;
+  for (MonocularPose& pose : poses) pointers.push_back(&pose);
+  std::vector<std::vector<double>> node_euler, node_translation;
   double crop = 0, network = 0, alignment = 0, deformation = 0;
   for (auto _ : state) {
-    predictor.Predict(camera, image, mask, detections, &pose);
-    if (defnet) deformation += defnet->Deform(&pose, &node_euler, &node_translation);
-    crop += pose.crop_ms;
-    network += pose.network_ms;
-    alignment += pose.alignment_skinning_ms;
+    for (MonocularPose& pose : poses) predictor.Crop(image, mask, detections, &pose);
+    predictor.Regress(pointers);
+    for (MonocularPose& pose : poses) predictor.Place(camera, detections, &pose);
+    if (defnet) deformation += batch * defnet->DeformAll(pointers, &node_euler, &node_translation);
+    for (const MonocularPose& pose : poses) {
+      crop += pose.crop_ms;
+      network += pose.network_ms;
+      alignment += pose.alignment_skinning_ms;
+    }
   }
-  const double n = static_cast<double>(state.iterations());
+  const double n = static_cast<double>(state.iterations()) * batch;
   state.counters["frames_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
   state.counters["crop_ms"] = crop / n;
   state.counters["network_ms"] = network / n;
   state.counters["alignment_skinning_ms"] = alignment / n;
   if (defnet) state.counters["defnet_ms"] = deformation / n;
+  state.SetLabel(backbone + ", " + std::to_string(input) + " px, batch " + std::to_string(batch) +
+                 (defnet ? ", PoseNet + DefNet" : ", PoseNet"));
 }
-BENCHMARK(BM_MonocularFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MonocularFrame)
+    ->ArgNames({"defnet", "depth", "input", "batch"})
+    ->Args({0, 18, 128, 1})
+    ->Args({1, 18, 128, 1})
+    ->Args({0, 34, 128, 1})
+    ->Args({0, 50, 128, 1})
+    ->Args({0, 18, 256, 1})
+    ->Args({1, 18, 256, 1})
+    ->Args({0, 18, 128, 8})
+    ->Args({1, 18, 128, 8})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace deepcap

@@ -34,7 +34,7 @@ namespace deepcap::testing {
 namespace {
 
 TEST(AllocationCounter, CountsVectorsAndNothingWhenOff) {
-  if (!DEEPCAP_COUNTS_ALLOCATIONS) GTEST_SKIP() << "needs glibc";
+  if (!DEEPCAP_COUNTS_ALLOCATIONS) GTEST_SKIP() << "needs glibc and no sanitizer";
   allocations = 0;
   count_allocations = true;
   std::vector<double>* v = new std::vector<double>(100);

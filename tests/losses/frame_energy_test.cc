@@ -371,7 +371,7 @@ TEST_F(FrameEnergyTest, RetargetedEnergyEqualsAFreshOneInBothTrainingModes) {
 }
 
 TEST_F(FrameEnergyTest, EvaluateAndRetargetDoNotAllocateOnceWarm) {
-  if (!DEEPCAP_COUNTS_ALLOCATIONS) GTEST_SKIP() << "the allocation counter needs glibc";
+  if (!DEEPCAP_COUNTS_ALLOCATIONS) GTEST_SKIP() << "the allocation counter needs glibc and no sanitizer";
   std::mt19937 rng(10);
   Eigen::Vector3d t_a, t_b;
   const FrameObservations a = Sample(&rng, 0, 2.0, &t_a);

@@ -313,7 +313,7 @@ TEST_F(KeypointCostTest, MvblSolveRecoversThePose) {
 
 TEST_F(KeypointCostTest, EvaluateDoesNotAllocateOnceWarm) {
 #ifndef __GLIBC__
-  GTEST_SKIP() << "allocation counting needs glibc";
+  GTEST_SKIP() << "allocation counting needs glibc and no sanitizer";
 #else
   std::mt19937 rng(37);
   const Eigen::VectorXd truth = RandomPose(*character_, 0.3, &rng);
