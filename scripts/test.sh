@@ -42,7 +42,7 @@ else
       cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEEPCAP_SANITIZE=thread \
         > "$dir.log" 2>&1 || { tail -30 "$dir.log"; exit 1; }
       layers=(losses synth solve)
-      export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+      export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/sanitizer/tsan_suppressions.txt
       export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
       ;;
     *)

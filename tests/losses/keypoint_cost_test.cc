@@ -312,7 +312,7 @@ TEST_F(KeypointCostTest, MvblSolveRecoversThePose) {
 }
 
 TEST_F(KeypointCostTest, EvaluateDoesNotAllocateOnceWarm) {
-#ifndef __GLIBC__
+#if !DEEPCAP_COUNTS_ALLOCATIONS
   GTEST_SKIP() << "allocation counting needs glibc and no sanitizer";
 #else
   std::mt19937 rng(37);
