@@ -190,6 +190,8 @@ int RunMvbl() {
   request.refine_keypoint_weight = FLAGS_refine_keypoint_weight;
   request.hand_iterations = FLAGS_hand_iterations;
   request.hand_prior_weight = FLAGS_hand_prior_weight;
+  request.pose_solver = FLAGS_pose_solver;
+  request.deformation_solver = FLAGS_deformation_solver;
   request.keypoint_weight = FLAGS_keypoint_weight;
   request.silhouette_weight = FLAGS_silhouette_weight;
   request.arap_weight = FLAGS_arap_weight;

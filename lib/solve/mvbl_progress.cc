@@ -66,6 +66,8 @@ nlohmann::json MvblProgressHeader(const MvblRequest& r) {
       {"refine_keypoint_weight", r.refine_keypoint_weight},
       {"hand_iterations", r.hand_iterations},
       {"hand_prior_weight", r.hand_prior_weight},
+      {"pose_solver", r.pose_solver},
+      {"deformation_solver", r.deformation_solver},
       {"weights",
        {r.keypoint_weight, r.silhouette_weight, r.arap_weight, r.keypoint_graph_weight,
         r.data_to_model}}};

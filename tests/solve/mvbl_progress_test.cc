@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/error.h"
@@ -30,6 +31,10 @@ MvblRequest TestRequest() {
   r.refine_keypoint_weight = 10;
   r.keypoint_weight = r.silhouette_weight = r.keypoint_graph_weight = 1;
   r.arap_weight = 0.1;
+  r.hand_iterations = 5;
+  r.hand_prior_weight = 1000;
+  r.pose_solver = "dense";
+  r.deformation_solver = "cg";
   return r;
 }
 
@@ -70,6 +75,18 @@ TEST(MvblProgress, HeaderNamesTheRequest) {
   MvblRequest other = TestRequest();
   other.stages = "pose";
   EXPECT_NE(MvblProgressHeader(other), header);
+  // Every option that changes the fit tells requests apart.
+  for (const auto& change : std::vector<std::function<void(MvblRequest*)>>{
+           [](MvblRequest* r) { r->hand_iterations += 1; },
+           [](MvblRequest* r) { r->hand_prior_weight *= 2; },
+           [](MvblRequest* r) { r->pose_solver = "ceres"; },
+           [](MvblRequest* r) { r->deformation_solver = "cholesky"; },
+           [](MvblRequest* r) { r->init = "pred"; }}) {
+    MvblRequest changed = TestRequest();
+    change(&changed);
+    EXPECT_NE(MvblProgressHeader(changed), header);
+  }
+  EXPECT_FALSE(header.contains("init"));  // only with --init
 }
 
 TEST(MvblProgress, RoundTripIsExact) {
