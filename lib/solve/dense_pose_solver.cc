@@ -98,7 +98,8 @@ void DensePoseSolver::Impl::Visit(const FrameEnergy::BlockJacobian& block) {
     if (groups[p] == kDofsGroup && sizes[p] != num_dofs)
       throw Error("dense pose solver: a DOF block that is not the whole DOF vector");
   // Gather the free columns of the rows that are not zero there (undetected landmarks, limits
-  // not reached).
+  // not reached). Leaving zero rows out is exact for losses with rho'' <= 0 (Ceres' own), whose
+  // correction is a scaling.
   int active = 0;
   for (int r = 0; r < block.rows; ++r) {
     double* out = rows_.data() + static_cast<size_t>(active) * size_;

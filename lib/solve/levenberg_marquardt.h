@@ -58,7 +58,8 @@ LevenbergMarquardtSummary SolveLevenbergMarquardt(LevenbergMarquardtProblem* pro
                                                   double initial_radius = 0);
 
 // A block's Jacobian rows (row-major, rows x width) and residuals robustified as Ceres does
-// (Triggs et al.'s corrector), so that J^T J and J^T r are those of the robust cost.
+// (Triggs et al.'s corrector), so that J^T J and J^T r are those of the robust cost. With
+// rho'' > 0 the correction mixes rows: pass all of the block's rows then.
 void CorrectForRobustLoss(const FrameEnergy::BlockJacobian& block, int rows, int width,
                           double* jacobian, double* residuals);
 
