@@ -15,6 +15,7 @@
 #include "io/assimp_character.h"
 #include "io/character_io.h"
 #include "model/kinematics.h"
+#include "posed_joints.h"
 #include "test_data.h"
 
 namespace deepcap {
@@ -28,14 +29,6 @@ const Character& Bcn() {
   static const Character* character =
       new Character(ReadAssimpCharacter(testing::AssimpModelPath("X/BCN_Epileptic.X")));
   return *character;
-}
-
-std::vector<Eigen::Vector3d> Positions(const Skeleton& skeleton, const Eigen::VectorXd& dofs) {
-  std::vector<RigidTransformd> world_from_joint;
-  ComputeWorldFromJoint(skeleton, dofs.data(), &world_from_joint);
-  std::vector<Eigen::Vector3d> positions;
-  JointPositions(world_from_joint, &positions);
-  return positions;
 }
 
 double AngleDegrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -105,7 +98,7 @@ TEST_P(RetargetCmuTest, FollowsSourceBoneDirectionsWithTargetBoneLengths) {
               alignment_degrees("LeftUpLeg"), alignment_degrees("LeftLeg"),
               alignment_degrees("LeftArm"), alignment_degrees("LeftForeArm"));
 
-  const std::vector<Eigen::Vector3d> rest = Positions(bcn.skeleton, bcn.rest_dofs);
+  const std::vector<Eigen::Vector3d> rest = testing::PosedJoints(bcn.skeleton, bcn.rest_dofs);
   double sum = 0, max_error = 0, max_length_change = 0, max_jump = 0;
   long count = 0;
   // Left/right and facing: the ankles' left-minus-right offsets of source and target agree
@@ -117,9 +110,10 @@ TEST_P(RetargetCmuTest, FollowsSourceBoneDirectionsWithTargetBoneLengths) {
   for (int j : target_joint) rest_floor = std::min(rest_floor, rest[j].y());
   std::vector<double> floor_offsets;
   for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::vector<Eigen::Vector3d> target = Positions(bcn.skeleton, motion.frames[f]);
+    const std::vector<Eigen::Vector3d> target =
+        testing::PosedJoints(bcn.skeleton, motion.frames[f]);
     const std::vector<Eigen::Vector3d> source =
-        Positions(bvh.skeleton, bvh.motion.frames[motion.frame_ids[f]]);
+        testing::PosedJoints(bvh.skeleton, bvh.motion.frames[motion.frame_ids[f]]);
     for (int i = 0; i < n; ++i) {
       if (report.parent[i] >= 0) {
         const int p = target_joint[report.parent[i]];
@@ -702,7 +696,7 @@ TEST_P(RetargetCaptureTest, FollowsTheCaptureOnEachCharacter) {
   };
   const int left_ankle = pair("LeftAnkle", "LeftFoot"),
             right_ankle = pair("RightAnkle", "RightFoot");
-  const std::vector<Eigen::Vector3d> rest = Positions(target.skeleton, target.rest_dofs);
+  const std::vector<Eigen::Vector3d> rest = testing::PosedJoints(target.skeleton, target.rest_dofs);
   double rest_floor = INFINITY;
   for (int j : target_joint) rest_floor = std::min(rest_floor, rest[j].y());
   std::map<std::string, double> worst;  // per bone, the largest direction error (deg)
@@ -711,9 +705,9 @@ TEST_P(RetargetCaptureTest, FollowsTheCaptureOnEachCharacter) {
   long count = 0;
   std::vector<double> floor_offsets;
   for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::vector<Eigen::Vector3d> t = Positions(target.skeleton, motion.frames[f]);
+    const std::vector<Eigen::Vector3d> t = testing::PosedJoints(target.skeleton, motion.frames[f]);
     const std::vector<Eigen::Vector3d> s =
-        Positions(bvh.skeleton, bvh.motion.frames[motion.frame_ids[f]]);
+        testing::PosedJoints(bvh.skeleton, bvh.motion.frames[motion.frame_ids[f]]);
     for (int i = 0; i < n; ++i) {
       const int c = report.aim[i];
       if (c < 0) continue;
@@ -788,8 +782,8 @@ TEST(RetargetConventionTest, SourceFacingAwayTurnsTheTargetToFaceLikeIt) {
   // The target turns with the source: the ankles' left-to-right and the bones' directions agree.
   const RetargetMap& map = report.map;
   for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::vector<Eigen::Vector3d> t = Positions(Bcn().skeleton, motion.frames[f]);
-    const std::vector<Eigen::Vector3d> s = Positions(bvh.skeleton, bvh.motion.frames[f]);
+    const std::vector<Eigen::Vector3d> t = testing::PosedJoints(Bcn().skeleton, motion.frames[f]);
+    const std::vector<Eigen::Vector3d> s = testing::PosedJoints(bvh.skeleton, bvh.motion.frames[f]);
     auto at = [&](const std::string& name, bool source) {
       for (const auto& [a, b] : map.bones) {
         if (a == name)

@@ -1,17 +1,16 @@
 #include "solve/dense_pose_solver.h"
 
-#include <ceres/crs_matrix.h>
 #include <ceres/manifold.h>
 #include <ceres/solver.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include <Eigen/SparseCore>
 #include <random>
 
 #include "losses/frame_energy.h"
 #include "losses/loss_terms.h"
 #include "losses/pose_prior_term.h"
+#include "solve/ceres_linearization.h"
 #include "solve/ddc_scene_fixture.h"
 
 namespace deepcap {
@@ -59,28 +58,22 @@ TEST_F(DensePoseSolverTest, NormalEquationsEqualCeresJacobian) {
   Eigen::MatrixXd hessian;
   const double cost = solver.EvaluateNormalEquations(&gradient, &hessian);
 
-  ceres::Problem::EvaluateOptions options;
-  options.parameter_blocks = {stage.energy->dofs_block(), stage.energy->translation_block()};
-  double ceres_cost = 0;
-  std::vector<double> ceres_gradient;
-  ceres::CRSMatrix crs;
-  ASSERT_TRUE(
-      stage.energy->problem().Evaluate(options, &ceres_cost, nullptr, &ceres_gradient, &crs));
-  EXPECT_NEAR(cost, ceres_cost, 1e-9 * ceres_cost);
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> j(
-      crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
-      crs.cols.data(), crs.values.data());
+  const testing::CeresLinearization ceres = testing::LinearizeWithCeres(
+      &stage.energy->problem(), {stage.energy->dofs_block(), stage.energy->translation_block()});
+  ASSERT_TRUE(ceres.evaluated);
+  EXPECT_NEAR(cost, ceres.cost, 1e-9 * ceres.cost);
   // The free columns: the free DOFs, then t (the last 3).
   const std::vector<int>& free = solver.free_dofs();
   std::vector<int> columns = free;
-  for (int c = 0; c < 3; ++c) columns.push_back(crs.num_cols - 3 + c);
+  const int num_columns = static_cast<int>(ceres.jacobian.cols());
+  for (int c = 0; c < 3; ++c) columns.push_back(num_columns - 3 + c);
   ASSERT_EQ(static_cast<int>(columns.size()), gradient.size());
-  const Eigen::MatrixXd dense = j.toDense();
+  const Eigen::MatrixXd dense = ceres.jacobian.toDense();
   Eigen::MatrixXd selected(dense.rows(), columns.size());
   Eigen::VectorXd expected_gradient(columns.size());
   for (size_t c = 0; c < columns.size(); ++c) {
     selected.col(c) = dense.col(columns[c]);
-    expected_gradient[c] = ceres_gradient[columns[c]];
+    expected_gradient[c] = ceres.gradient[columns[c]];
   }
   const Eigen::MatrixXd expected_hessian = selected.transpose() * selected;
   EXPECT_GT(expected_gradient.norm(), 0.0);

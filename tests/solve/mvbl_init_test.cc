@@ -15,6 +15,7 @@
 #include "io/skeletool_motion.h"
 #include "layers/deformation_layer.h"
 #include "model/kinematics.h"
+#include "posed_joints.h"
 #include "test_data.h"
 
 namespace deepcap {
@@ -37,14 +38,6 @@ Eigen::Matrix3d RandomRotation(std::mt19937* rng) {
       axis * std::uniform_real_distribution<double>(-M_PI, M_PI)(*rng));
 }
 
-std::vector<Eigen::Vector3d> Joints(const Skeleton& skeleton, const Eigen::VectorXd& dofs) {
-  std::vector<RigidTransformd> world_from_joint;
-  ComputeWorldFromJoint(skeleton, dofs.data(), &world_from_joint);
-  std::vector<Eigen::Vector3d> joints;
-  JointPositions(world_from_joint, &joints);
-  return joints;
-}
-
 void ExpectFoldsRotations(const Character& character, int trials) {
   const Skeleton& skeleton = character.skeleton;
   const std::vector<int> chain = RootChainDofs(skeleton);
@@ -55,8 +48,8 @@ void ExpectFoldsRotations(const Character& character, int trials) {
     Eigen::VectorXd folded = dofs;
     Eigen::Vector3d t;
     ASSERT_TRUE(FoldWorldFromModelIntoDofs(skeleton, world_from_model, &folded, &t)) << trial;
-    const std::vector<Eigen::Vector3d> expected = Joints(skeleton, dofs);
-    const std::vector<Eigen::Vector3d> actual = Joints(skeleton, folded);
+    const std::vector<Eigen::Vector3d> expected = testing::PosedJoints(skeleton, dofs);
+    const std::vector<Eigen::Vector3d> actual = testing::PosedJoints(skeleton, folded);
     // Every joint the body hangs from the chain's end sits where the prediction puts it.
     int compared = 0;
     for (size_t j = 0; j < expected.size(); ++j) {

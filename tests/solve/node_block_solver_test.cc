@@ -1,6 +1,5 @@
 #include "solve/node_block_solver.h"
 
-#include <ceres/crs_matrix.h>
 #include <ceres/solver.h>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -10,6 +9,7 @@
 
 #include "losses/frame_energy.h"
 #include "losses/loss_terms.h"
+#include "solve/ceres_linearization.h"
 #include "solve/ddc_scene_fixture.h"
 
 namespace deepcap {
@@ -67,23 +67,17 @@ TEST_F(NodeBlockSolverTest, NormalEquationsEqualCeresJacobian) {
   NodeBlockSolver solver(stage.energy.get(), {});
   const double cost = solver.EvaluateNormalEquations();
 
-  ceres::Problem::EvaluateOptions options;
-  options.parameter_blocks = stage.node_blocks;
-  double ceres_cost = 0;
-  std::vector<double> gradient;
-  ceres::CRSMatrix jacobian;
-  ASSERT_TRUE(
-      stage.energy->problem().Evaluate(options, &ceres_cost, nullptr, &gradient, &jacobian));
-  EXPECT_NEAR(cost, ceres_cost, 1e-9 * ceres_cost);
-  const Eigen::Map<const Eigen::VectorXd> g(gradient.data(), gradient.size());
+  const testing::CeresLinearization ceres =
+      testing::LinearizeWithCeres(&stage.energy->problem(), stage.node_blocks);
+  ASSERT_TRUE(ceres.evaluated);
+  EXPECT_NEAR(cost, ceres.cost, 1e-9 * ceres.cost);
+  const Eigen::VectorXd& g = ceres.gradient;
   ASSERT_EQ(solver.Gradient().size(), g.size());
   EXPECT_LT((solver.Gradient() - g).norm(), 1e-9 * g.norm());
   EXPECT_GT(g.norm(), 0.0);
 
-  // J^T J x for random x, with J from Ceres' compressed rows.
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> j(
-      jacobian.num_rows, jacobian.num_cols, static_cast<int>(jacobian.values.size()),
-      jacobian.rows.data(), jacobian.cols.data(), jacobian.values.data());
+  // J^T J x for random x, with J from Ceres.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor>& j = ceres.jacobian;
   for (int trial = 0; trial < 3; ++trial) {
     Eigen::VectorXd x(g.size());
     for (int i = 0; i < x.size(); ++i) x[i] = noise(rng);
