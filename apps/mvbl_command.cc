@@ -44,6 +44,8 @@ DEFINE_int32(hand_iterations, deepcap::MvblOptions().hand_iterations,
              "silhouettes, between the pose and deformation stages (0: off)");
 DEFINE_double(hand_prior_weight, deepcap::MvblOptions().hand_prior_weight,
               "hand stage: weight of the pull of those DOFs to their start (px^2 per unit^2)");
+DEFINE_double(hand_limit_weight, deepcap::MvblOptions().hand_limit_weight,
+              "hand stage: L_limit weight on those DOFs (px^2 per unit^2 beyond a limit; 0: off)");
 DEFINE_bool(data_to_model, false,
             "deformation stage: add the original's data-to-model silhouette pull (mask contours)");
 DEFINE_double(keypoint_weight, deepcap::MvblOptions().weights.keypoint,
@@ -134,6 +136,8 @@ int RunMvbl() {
   if (FLAGS_hand_iterations < 0) throw Error("--hand_iterations: expected 0 or more");
   options.hand_iterations = FLAGS_hand_iterations;
   options.hand_prior_weight = FLAGS_hand_prior_weight;
+  if (FLAGS_hand_limit_weight < 0) throw Error("--hand_limit_weight: expected 0 or more");
+  options.hand_limit_weight = FLAGS_hand_limit_weight;
   if (FLAGS_refine_iterations < 0) throw Error("--refine_iterations: expected 0 or more");
   options.refinement_iterations = FLAGS_refine_iterations;
   options.refinement_keypoint_weight = FLAGS_refine_keypoint_weight;
@@ -190,6 +194,7 @@ int RunMvbl() {
   request.refine_keypoint_weight = FLAGS_refine_keypoint_weight;
   request.hand_iterations = FLAGS_hand_iterations;
   request.hand_prior_weight = FLAGS_hand_prior_weight;
+  request.hand_limit_weight = FLAGS_hand_limit_weight;
   request.pose_solver = FLAGS_pose_solver;
   request.deformation_solver = FLAGS_deformation_solver;
   request.keypoint_weight = FLAGS_keypoint_weight;

@@ -12,8 +12,10 @@
 #include "core/stopwatch.h"
 #include "layers/global_alignment.h"
 #include "layers/posed_surface.h"
+#include "losses/limit_term.h"
 #include "losses/silhouette_term.h"
 #include "model/kinematics.h"
+#include "model/landmark_dofs.h"
 
 namespace deepcap {
 namespace {
@@ -74,14 +76,9 @@ MvblSolver::MvblSolver(const Character& character, const EmbeddedGraph* graph, c
     if (prismatic) fixed_dofs_.push_back(d);
   }
   prismatic_dofs_ = fixed_dofs_;
-  // DOFs that move no landmark (fingers, face bones, ...) are unobserved by the keypoint term:
-  // keep them at their starting values rather than let them drift.
-  std::vector<bool> moves_landmark(skeleton.NumDofs(), false);
-  for (const Landmark& landmark : character.landmarks.landmarks) {
-    for (int j = landmark.joint; j >= 0; j = skeleton.joints[j].parent)
-      for (const Skeleton::Driver& driver : skeleton.drivers()[j])
-        moves_landmark[driver.dof] = true;
-  }
+  // DOFs that move no landmark (wrists, forearm roll, fingers, face bones, ...) are unobserved
+  // by the keypoint term: keep them at their starting values rather than let them drift.
+  const std::vector<bool> moves_landmark = DofsMovingLandmarks(skeleton, character.landmarks);
   for (int d = 0; d < skeleton.NumDofs(); ++d) {
     if (!moves_landmark[d] &&
         std::find(fixed_dofs_.begin(), fixed_dofs_.end(), d) == fixed_dofs_.end())
@@ -370,6 +367,8 @@ void MvblSolver::SolveHands(const FrameObservations& observations, MvblFrameResu
     silhouette.vertices = hand_vertices_;
     std::vector<std::unique_ptr<EnergyTerm>> terms;
     terms.push_back(std::make_unique<SilhouetteTerm>(silhouette));
+    if (options_.hand_limit_weight > 0)
+      terms.push_back(std::make_unique<LimitTerm>(options_.hand_limit_weight));
     auto prior = std::make_unique<PosePriorTerm>(options_.hand_prior_weight);
     hand_prior_ = prior.get();
     terms.push_back(std::move(prior));

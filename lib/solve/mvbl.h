@@ -81,11 +81,17 @@ struct MvblOptions {
   // that move no landmark (wrists, fingers, ...: the pose stage holds them) fitted to the
   // silhouettes of the vertices they move, by L_sil with its pose derivatives, the rest of the
   // pose, t and the deformation (the previous frame's) held, with a prior towards their start
-  // (px^2 per DOF unit^2). On two 40-frame DDC test clips (800:840, 940:980) 5 iterations cut
-  // the vertex error's p95 from 54.5 to 37.6 and from 48.2 to 21.3 mm and lift AMVIoU by 1.1
-  // points; a prior of 100 instead of 1000 gave 41.5 and 36.6 mm. 0 iterations: off.
+  // (px^2 per DOF unit^2). The wrists and forearm rolls are among those DOFs: a wrist landmark
+  // sees neither (model/landmark_dofs.h). 5 iterations cut the vertex error's p95 on 40-frame
+  // DDC test clips from 54.9 to 33.8 mm (800:840) and from 48.2 to 11.9 mm (940:980), and lift
+  // AMVIoU by 1.6 and 2.1 points; on six clips of 800:1000 the p95 is 11-34 mm (29-46 mm with
+  // the wrists left to the pose stage). A prior of 300 or 3000 gave 36.2 and 36.7 mm on
+  // 800:840. 0 iterations: off.
   int hand_iterations = 5;
   double hand_prior_weight = 1000.0;
+  // L_limit on those DOFs (px^2 per unit^2 beyond a limit). Off: at 1000 it kept the fingers in
+  // their range, but the p95 moved both ways on those clips (800:840: 33.8 -> 35.3 mm).
+  double hand_limit_weight = 0.0;
   int root_restarts = 4;  // first frame: root rotations about the vertical axis tried
   // Weak pull of the DOFs towards the start of the frame (the previous solution), px^2 per
   // DOF unit^2 (PosePriorTerm): it settles what the landmarks do not observe (redundant spine

@@ -66,6 +66,7 @@ nlohmann::json MvblProgressHeader(const MvblRequest& r) {
       {"refine_keypoint_weight", r.refine_keypoint_weight},
       {"hand_iterations", r.hand_iterations},
       {"hand_prior_weight", r.hand_prior_weight},
+      {"hand_limit_weight", r.hand_limit_weight},
       {"pose_solver", r.pose_solver},
       {"deformation_solver", r.deformation_solver},
       {"weights",

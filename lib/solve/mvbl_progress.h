@@ -4,7 +4,8 @@
 //     {"format": "deepcap mvbl progress v1", "dataset": absolute path, "frames": [numbers],
 //      "cameras": text, "graph": text, "stages": text, "pose_iterations": n,
 //      "deformation_iterations": n, "refine_iterations": n, "refine_keypoint_weight": w,
-//      "hand_iterations": n, "hand_prior_weight": w, "pose_solver": text,
+//      "hand_iterations": n, "hand_prior_weight": w, "hand_limit_weight": w,
+//      "pose_solver": text,
 //      "deformation_solver": text,
 //      "weights": [keypoint, silhouette, arap, keypoint_graph, data_to_model],
 //      "init": absolute path of --init's prediction folder (only when given)}
@@ -35,7 +36,7 @@ struct MvblRequest {
   std::string cameras, graph, stages;  // the flags' text
   int pose_iterations = 0, deformation_iterations = 0, refine_iterations = 0;
   int hand_iterations = 0;
-  double refine_keypoint_weight = 0, hand_prior_weight = 0;
+  double refine_keypoint_weight = 0, hand_prior_weight = 0, hand_limit_weight = 0;
   double keypoint_weight = 0, silhouette_weight = 0, arap_weight = 0, keypoint_graph_weight = 0;
   bool data_to_model = false;
   std::string init;                             // --init's folder; in the header only when set

@@ -111,6 +111,8 @@ if [ -f "$bcn" ] && [ -f "$bvh" ]; then
   check "mvbl other progress" fails_with "progress of this request" \
     "$bin" mvbl --dataset="$tmp/seq" --stages=pose --out="$tmp/r3"
   check "mvbl bad shard" fails_with "--shard" "$bin" mvbl --dataset="$tmp/seq" --shard=2/2 --out="$tmp/m2"
+  check "mvbl negative hand limit weight" fails_with "--hand_limit_weight" "$bin" mvbl \
+    --dataset="$tmp/seq" --hand_limit_weight=-1 --out="$tmp/m4"
   check "mvbl unknown camera" fails_with "cam99" "$bin" mvbl --dataset="$tmp/seq" --cameras=cam99 --out="$tmp/m3"
   "$bin" render --dataset="$tmp/seq" --prediction="$tmp/r1" --height=120 --out="$tmp/video.mp4" \
     > "$tmp/render.txt" 2> /dev/null

@@ -79,6 +79,7 @@ TEST(MvblProgress, HeaderNamesTheRequest) {
   for (const auto& change : std::vector<std::function<void(MvblRequest*)>>{
            [](MvblRequest* r) { r->hand_iterations += 1; },
            [](MvblRequest* r) { r->hand_prior_weight *= 2; },
+           [](MvblRequest* r) { r->hand_limit_weight = 1000; },
            [](MvblRequest* r) { r->pose_solver = "ceres"; },
            [](MvblRequest* r) { r->deformation_solver = "cholesky"; },
            [](MvblRequest* r) { r->init = "pred"; }}) {

@@ -194,6 +194,14 @@ TEST(Mvbl, HandStageFitsTheHandsToTheSilhouettes) {
   int moved = 0;
   for (int d = 0; d < a.dofs.size(); ++d) moved += b.dofs[d] != a.dofs[d];
   EXPECT_GT(moved, 2);
+  // The wrists and forearm rolls are the hand stage's: no landmark sees them, so the pose stage
+  // holds them at the start.
+  for (const char* name : {"left_hand_z", "right_hand_y", "left_forearm_twist"}) {
+    const int d = scene.character.skeleton.FindDof(name);
+    ASSERT_GE(d, 0) << name;
+    EXPECT_EQ(a.dofs[d], scene.character.rest_dofs[d]) << name;
+    EXPECT_NE(b.dofs[d], a.dofs[d]) << name;
+  }
   // The DOFs it moves drive no landmark: the landmarks are the pose stage's.
   const std::vector<Eigen::Vector3d> la = without.Landmarks(a), lb = with.Landmarks(b);
   for (size_t m = 0; m < la.size(); ++m) EXPECT_LT((la[m] - lb[m]).norm(), 1e-9) << m;
@@ -207,6 +215,33 @@ TEST(Mvbl, HandStageFitsTheHandsToTheSilhouettes) {
   std::printf("hand stage: hand vertices %.1f -> %.1f mm from the truth\n", error_without,
               error_with);
   EXPECT_LT(error_with, 0.8 * error_without);
+}
+
+TEST(Mvbl, HandLimitWeightBringsAHandDofBackIntoItsRange) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const SmallDdcScene scene =
+      LoadScene(testing::SynthesizeSmallDdcSequence(testing::TempDir("mvbl_hand_limit"), 8, 1.0));
+  const FrameObservations observations = ReadObservations(scene, 40);
+  MvblOptions options;
+  ASSERT_EQ(options.hand_limit_weight, 0.0);
+  MvblSolver unlimited(scene.character, &scene.graph, scene.sequence.rig(), options);
+  // A start with one finger bent backwards, beyond its upper limit.
+  MvblFrameResult start = unlimited.SolveFrame(observations, nullptr);
+  const int d = scene.character.skeleton.FindDof("left_index_flex2");
+  ASSERT_GE(d, 0);
+  const Dof& dof = scene.character.skeleton.dofs[d];
+  ASSERT_TRUE(dof.has_limits);
+  start.dofs[d] = dof.upper + 0.6;
+  options.hand_limit_weight = 1e5;
+  MvblSolver limited(scene.character, &scene.graph, scene.sequence.rig(), options);
+  const double without = unlimited.SolveFrame(observations, nullptr, &start).dofs[d];
+  const double with = limited.SolveFrame(observations, nullptr, &start).dofs[d];
+  std::printf(
+      "left_index_flex2 started 0.6 beyond its limit ends %.3f beyond it without L_limit, "
+      "%.3f with\n",
+      without - dof.upper, with - dof.upper);
+  EXPECT_LT(with, dof.upper + 0.05);
+  EXPECT_GT(without, dof.upper + 0.15);  // the silhouettes pull it part of the way only
 }
 
 // Issue 15: degenerate footage. The pose stage alone (no graph) keeps these tests fast.
