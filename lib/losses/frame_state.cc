@@ -43,27 +43,40 @@ void FrameState::UpdatePoseDerivatives() {
   using Jet = ceres::Jet<double, 8>;
   const int num_dofs = NumDofs(), num_nodes = graph_->NumNodes();
   const Skin& skin = character_.skin;
-  if (derivative_layout_.empty()) {
+  if (!derivative_layout_built_) {
     derivative_columns_ = derivative_dofs_;
     if (derivative_columns_.empty())
       for (int d = 0; d < num_dofs; ++d) derivative_columns_.push_back(d);
-    // Joints the DOFs drive, with their descendants (parents come before their children); the
-    // bones on them; the nodes whose template vertex any of those bones skins.
+    // Per column, the joints its DOF drives with their descendants (parents come before their
+    // children), and the nodes whose template vertex a bone on those joints skins.
     const Skeleton& skeleton = character_.skeleton;
-    std::vector<bool> moved(skeleton.NumJoints(), false);
-    for (int d : derivative_columns_)
+    const int columns = static_cast<int>(derivative_columns_.size());
+    node_derivative_dofs_.assign(num_nodes, {});
+    chunk_nodes_.assign((columns + 7) / 8, {});
+    std::vector<bool> moved(skeleton.NumJoints());
+    std::vector<int> last_chunk(num_nodes, -1);  // the last chunk a node was listed in
+    for (int c = 0; c < columns; ++c) {
+      const int d = derivative_columns_[c];
+      std::fill(moved.begin(), moved.end(), false);
       for (const DofJoint& dj : skeleton.dofs[d].joints)
         moved[dj.joint] = moved[dj.joint] || dj.weight;
-    for (int j = 0; j < skeleton.NumJoints(); ++j)
-      if (skeleton.joints[j].parent >= 0 && moved[skeleton.joints[j].parent]) moved[j] = true;
-    derivative_layout_.assign(num_nodes, false);
-    for (int k = 0; k < num_nodes; ++k) {
-      const int v = graph_->node_vertex[k];
-      for (int i = skin.vertex_begin[v]; i < skin.vertex_begin[v + 1]; ++i)
-        if (moved[skin.bone_joint[skin.influence_bone[i]]]) derivative_layout_[k] = true;
+      for (int j = 0; j < skeleton.NumJoints(); ++j)
+        if (skeleton.joints[j].parent >= 0 && moved[skeleton.joints[j].parent]) moved[j] = true;
+      for (int k = 0; k < num_nodes; ++k) {
+        const int v = graph_->node_vertex[k];
+        bool moves = false;
+        for (int i = skin.vertex_begin[v]; i < skin.vertex_begin[v + 1] && !moves; ++i)
+          moves = moved[skin.bone_joint[skin.influence_bone[i]]];
+        if (!moves) continue;
+        if (last_chunk[k] != c / 8) chunk_nodes_[c / 8].push_back(k);
+        last_chunk[k] = c / 8;
+        node_derivative_dofs_[k].push_back(d);
+      }
     }
+    for (std::vector<int>& nodes : chunk_nodes_) std::sort(nodes.begin(), nodes.end());
     node_skinning_jacobian_.resize(num_nodes);
     for (auto& j : node_skinning_jacobian_) j.setZero(12, num_dofs);  // unwritten entries stay 0
+    derivative_layout_built_ = true;
   }
   const std::vector<int>& wanted = derivative_columns_;
   std::vector<Jet> dofs_jet(num_dofs);
@@ -72,14 +85,15 @@ void FrameState::UpdatePoseDerivatives() {
   const RigidTransform<Jet> world_from_model = world_from_model_.Cast<Jet>();
   const double* dofs = parameters_.dofs_block();
   for (size_t first = 0; first < wanted.size(); first += 8) {
+    const std::vector<int>& nodes = chunk_nodes_[first / 8];
+    if (nodes.empty()) continue;
     for (int d = 0; d < num_dofs; ++d) dofs_jet[d] = Jet(dofs[d]);
     const int chunk = std::min<int>(8, static_cast<int>(wanted.size() - first));
     for (int i = 0; i < chunk; ++i) dofs_jet[wanted[first + i]].v[i] = 1.0;
     ComputeWorldFromJoint(character_.skeleton, dofs_jet.data(), &world_from_joint);
     ComputeBoneTransforms(skin, world_from_joint, layer_->rest_joint_from_world(), &bones);
     ComputeBoneDualQuaternions(bones, &bone_dqs);
-    for (int k = 0; k < num_nodes; ++k) {
-      if (!derivative_layout_[k]) continue;
+    for (int k : nodes) {
       const RigidTransform<Jet> s =
           world_from_model * BlendDualQuaternions(skin, graph_->node_vertex[k], bone_dqs);
       Eigen::Matrix<double, 12, Eigen::Dynamic>& j = node_skinning_jacobian_[k];
@@ -97,9 +111,8 @@ void FrameState::UpdatePoseDerivatives() {
 
 void FrameState::AddNodePointJacobian(int k, double w, const Eigen::Vector3d& y,
                                       Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian) const {
-  if (!derivative_layout_[k]) return;  // no derivative DOF moves node k
   const Eigen::Matrix<double, 12, Eigen::Dynamic>& j = node_skinning_jacobian_[k];
-  for (int d : derivative_columns_) {
+  for (int d : node_derivative_dofs_[k]) {  // the others' columns are zero
     for (int r = 0; r < 3; ++r)
       (*jacobian)(r, d) +=
           w * (y[0] * j(r, d) + y[1] * j(r + 3, d) + y[2] * j(r + 6, d) + j(9 + r, d));

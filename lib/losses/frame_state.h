@@ -71,7 +71,7 @@ class FrameState final : public ceres::EvaluationCallback {
   // The DOFs whose pose derivatives are computed (all when empty; the others get zero).
   void SetDerivativeDofs(const std::vector<int>& dofs) {
     derivative_dofs_ = dofs;
-    derivative_layout_.clear();
+    derivative_layout_built_ = false;
   }
 
   // Re-evaluates the model at the current parameters.
@@ -132,11 +132,13 @@ class FrameState final : public ceres::EvaluationCallback {
   std::vector<Eigen::Vector3d> vertex_skinning_t_;
   // Per node, 12 x NumDofs: rows 0-8 dR_sk,k (column-major), rows 9-11 dt_sk,k.
   std::vector<Eigen::Matrix<double, 12, Eigen::Dynamic>> node_skinning_jacobian_;
-  // The DOFs whose derivatives are computed, and per node whether its skinning depends on any
-  // of them (a hand DOF moves few nodes: the others' derivatives stay zero, never computed).
-  // Empty until the first UpdatePoseDerivatives after SetDerivativeDofs.
+  // The DOFs whose derivatives are computed; per node, those of them its skinning depends on;
+  // per chunk of 8 of them (one Jet pass), the nodes they move. A hand DOF moves few nodes and a
+  // node depends on few DOFs: the other derivatives stay zero, never computed or read. Built by
+  // the first UpdatePoseDerivatives after SetDerivativeDofs.
   std::vector<int> derivative_columns_;
-  std::vector<bool> derivative_layout_;
+  std::vector<std::vector<int>> node_derivative_dofs_, chunk_nodes_;
+  bool derivative_layout_built_ = false;
   bool pose_derivatives_current_ = false;
   SilhouetteBoundaries boundaries_;
   ContourPulls pulls_;

@@ -22,7 +22,7 @@ std::unique_ptr<EnergyTerm> MakeLimit(const LossWeights& w, const LossLayout&) {
 
 std::unique_ptr<EnergyTerm> MakeSilhouette(const LossWeights& w, const LossLayout& l) {
   return std::make_unique<SilhouetteTerm>(SilhouetteTermOptions{
-      w.silhouette, w.data_to_model, l.data_to_model, l.silhouette_rows, l.couple_pose});
+      w.silhouette, w.data_to_model, l.data_to_model, l.silhouette_rows, l.couple_pose, {}});
 }
 
 std::unique_ptr<EnergyTerm> MakeKeypointGraph(const LossWeights& w, const LossLayout& l) {
