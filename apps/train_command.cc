@@ -2,7 +2,8 @@
 //   [--input=128] [--iterations=N] [--batch=B] [--lr=X] [--cameras=LIST] [--frames=a:b[:step]]
 //   [--init=FILE] [--seed=S] [--threads=N] [--checkpoint_every=N] [--device=cpu]
 // deepcap train --net=defnet --posenet=RUN_P --dataset=SEQ --out=RUN_D [--graph=GRAPH]
-//   [--silhouette_scale=0.25] [--silhouette_cameras=N] [the options above but backbone and input]
+//   [--silhouette_scale=0.25] [--silhouette_cameras=N] [--pose_folds=RUN,RUN]
+//   [the options above but backbone and input]
 // Trains PoseNet (lib/learn/posenet_training.h) or, with PoseNet frozen, DefNet
 // (lib/learn/defnet_training.h) with weak multi-view supervision: progress with ETA and the loss
 // per term; RUN/run.json, log.csv, loss.png, checkpoints; started again with the same flags, a
@@ -34,6 +35,9 @@ DEFINE_bool(init_from_posenet, true, "defnet: start DefNet's backbone from PoseN
 DEFINE_bool(posenet_on_augmented_crops, false,
             "defnet: pose each sample by PoseNet on the augmented crop DefNet sees (one more "
             "forward pass a step) instead of once per crop without augmentation");
+DEFINE_string(pose_folds, "",
+              "defnet: PoseNet runs (comma-separated) trained on parts of the frames; each crop "
+              "is posed by one that did not train on its frame (cross-fitted poses)");
 DEFINE_string(backbone, "resnet18", "resnet18, resnet34 or resnet50");
 DEFINE_int32(width, 64, "the backbone's first channel count (64: the standard networks)");
 DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the paper's)");
@@ -121,6 +125,7 @@ int RunTrainDefNet() {
   options.arap_weight = FLAGS_arap_weight;
   options.init_from_posenet = FLAGS_init_from_posenet;
   options.posenet_on_augmented_crops = FLAGS_posenet_on_augmented_crops;
+  options.pose_folds = FLAGS_pose_folds;
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
   options.threads = FLAGS_threads;
   options.checkpoint_every = FLAGS_checkpoint_every;
@@ -149,6 +154,7 @@ int RunTrain() {
   if (FLAGS_net != "posenet")
     throw Error("--net: expected posenet or defnet, found '" + FLAGS_net + "'");
   if (!FLAGS_posenet.empty()) throw Error("--posenet: only for --net=defnet");
+  if (!FLAGS_pose_folds.empty()) throw Error("--pose_folds: only for --net=defnet");
   PoseNetTrainingOptions options;
   options.dataset = FLAGS_dataset;
   options.out = FLAGS_out;

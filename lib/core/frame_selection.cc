@@ -33,8 +33,16 @@ std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<i
                 DescribeNumbers(available) + ")");
   };
   std::vector<int> selected;
-  if (spec.find(':') != std::string::npos) {
-    const std::vector<std::string> parts = SplitList(spec, ':', /*keep_empty=*/true);
+  // Each comma-separated item is a frame number or a range; a range keeps `available`'s order.
+  for (const std::string& item : SplitList(spec, ',', /*keep_empty=*/true)) {
+    if (item.find(':') == std::string::npos) {
+      const int n = ParseIndex(spec, item);
+      if (std::find(available.begin(), available.end(), n) == available.end())
+        fail("frame " + item + " is not in the sequence");
+      selected.push_back(n);
+      continue;
+    }
+    const std::vector<std::string> parts = SplitList(item, ':', /*keep_empty=*/true);
     if (parts.size() > 3) fail("expected a:b[:step]");
     const int begin = parts[0].empty() ? 0 : ParseIndex(spec, parts[0]);
     const bool open_end = parts[1].empty();
@@ -42,17 +50,12 @@ std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<i
     const int step = parts.size() == 3 ? ParseIndex(spec, parts[2]) : 1;
     if (step <= 0) fail("expected a positive step");
     if (!open_end && begin >= end) fail("expected a < b");
+    const size_t before = selected.size();
     for (int n : available) {
       if (n >= begin && (open_end || n < end) && (n - begin) % step == 0) selected.push_back(n);
     }
-    if (selected.empty()) fail("selects no frame");
-    return selected;
-  }
-  for (const std::string& part : SplitList(spec, ',', /*keep_empty=*/true)) {
-    const int n = ParseIndex(spec, part);
-    if (std::find(available.begin(), available.end(), n) == available.end())
-      fail("frame " + part + " is not in the sequence");
-    selected.push_back(n);
+    if (selected.size() == before)
+      fail(item == spec ? "selects no frame" : item + " selects no frame");
   }
   return selected;
 }

@@ -15,7 +15,8 @@ std::vector<int> ParseFrameSelection(const std::string& spec, int num_frames);
 // Frame numbers (as file names and sequence.json use them) selected by `spec` among `available`
 // (sorted or not; the result keeps its order): "" all; "a:b[:step]" those n with a <= n < b and
 // (n - a) % step == 0 (b omitted: no upper bound); "n,m,..." those listed, each of which must be
-// available. Throws Error naming `flag`, the spec and the available range ("800..999, 200
+// available; a list may mix numbers and ranges ("0:100,200:300,450"), each range selecting some
+// frame. Throws Error naming `flag`, the spec and the available range ("800..999, 200
 // frames") when nothing is selected or a listed number is missing.
 std::vector<int> SelectFrameNumbers(const std::string& spec, const std::vector<int>& available,
                                     const std::string& flag = "--frames");

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -35,8 +36,10 @@ Eigen::Vector3d AlignedTranslation(const Character& character, const Eigen::Vect
   return t;
 }
 
-std::vector<CropPose> PoseNetCropPoses(const std::string& posenet_run, const Character& character,
-                                       const Rig& rig, const CropCache& cache,
+std::vector<CropPose> PoseNetCropPoses(const std::vector<std::string>& posenet_runs,
+                                       const std::vector<int>& run_of_item,
+                                       const Character& character, const Rig& rig,
+                                       const CropCache& cache,
                                        const std::vector<FrameObservations>& observations,
                                        const std::string& device, const std::string& file,
                                        std::ostream& progress) {
@@ -56,36 +59,45 @@ std::vector<CropPose> PoseNetCropPoses(const std::string& posenet_run, const Cha
     }
     return poses;
   }
-  PoseNetRun run = OpenPoseNetRun(posenet_run, character.skeleton);
-  if (run.input != cache.size)
-    throw Error(posenet_run + ": PoseNet takes " + std::to_string(run.input) +
-                " px crops, this run's are " + std::to_string(cache.size) + " px");
   const torch::Device on(device);
-  run.net->to(on);
   torch::NoGradGuard no_grad;
   const auto start = std::chrono::steady_clock::now();
-  const size_t batch = 64;
-  for (size_t begin = 0; begin < cache.valid.size(); begin += batch) {
-    const size_t end = std::min(cache.valid.size(), begin + batch);
-    std::vector<torch::Tensor> images;
-    for (size_t v = begin; v < end; ++v) images.push_back(CropToInput(cache.Crop(cache.valid[v])));
-    const torch::Tensor out =
-        run.net->forward(torch::stack(images).to(on)).to(torch::kCPU, torch::kDouble).contiguous();
-    const double* o = out.data_ptr<double>();
-    for (size_t v = begin; v < end; ++v) {
-      const CropItem& item = cache.items[cache.valid[v]];
-      CropPose& pose = poses[cache.valid[v]];
-      pose.dofs = character.rest_dofs;
-      for (size_t j = 0; j < run.regressed.size(); ++j)
-        pose.dofs[run.regressed[j]] = o[(v - begin) * run.regressed.size() + j];
-      pose.translation =
-          AlignedTranslation(character, pose.dofs, ModelFrameOfCamera(rig.cameras[item.camera]),
-                             rig, observations[item.frame_index].keypoints);
+  size_t done = 0;
+  for (size_t r = 0; r < posenet_runs.size(); ++r) {
+    std::vector<int> items;  // valid items this run poses
+    for (int i : cache.valid)
+      if (run_of_item.empty() ? r == 0 : run_of_item[i] == static_cast<int>(r)) items.push_back(i);
+    if (items.empty()) continue;
+    PoseNetRun run = OpenPoseNetRun(posenet_runs[r], character.skeleton);
+    if (run.input != cache.size)
+      throw Error(posenet_runs[r] + ": PoseNet takes " + std::to_string(run.input) +
+                  " px crops, this run's are " + std::to_string(cache.size) + " px");
+    run.net->to(on);
+    const size_t batch = 64;
+    for (size_t begin = 0; begin < items.size(); begin += batch) {
+      const size_t end = std::min(items.size(), begin + batch);
+      std::vector<torch::Tensor> images;
+      for (size_t v = begin; v < end; ++v) images.push_back(CropToInput(cache.Crop(items[v])));
+      const torch::Tensor out = run.net->forward(torch::stack(images).to(on))
+                                    .to(torch::kCPU, torch::kDouble)
+                                    .contiguous();
+      const double* o = out.data_ptr<double>();
+      for (size_t v = begin; v < end; ++v) {
+        const CropItem& item = cache.items[items[v]];
+        CropPose& pose = poses[items[v]];
+        pose.dofs = character.rest_dofs;
+        for (size_t j = 0; j < run.regressed.size(); ++j)
+          pose.dofs[run.regressed[j]] = o[(v - begin) * run.regressed.size() + j];
+        pose.translation =
+            AlignedTranslation(character, pose.dofs, ModelFrameOfCamera(rig.cameras[item.camera]),
+                               rig, observations[item.frame_index].keypoints);
+      }
+      done += end - begin;
+      const double elapsed = SecondsSince(start);
+      if (end == items.size() || (begin / batch) % 20 == 0)
+        progress << "posenet poses: " << done << "/" << cache.valid.size() << " crops, ETA "
+                 << static_cast<int>(elapsed / done * (cache.valid.size() - done)) << " s\n";
     }
-    const double elapsed = SecondsSince(start);
-    if (end == cache.valid.size() || (begin / batch) % 20 == 0)
-      progress << "posenet poses: " << end << "/" << cache.valid.size() << " crops, ETA "
-               << static_cast<int>(elapsed / end * (cache.valid.size() - end)) << " s\n";
   }
   std::vector<double> data(values, 0.0);
   for (int i : cache.valid) {
@@ -97,6 +109,25 @@ std::vector<CropPose> PoseNetCropPoses(const std::string& posenet_run, const Cha
     out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(values * 8));
   });
   return poses;
+}
+
+std::vector<int> HeldOutFoldOfFrames(const std::vector<int>& frames,
+                                     const std::vector<std::vector<int>>& fold_training_frames,
+                                     const std::string& flag) {
+  std::vector<int> folds;
+  for (int frame : frames) {
+    int fold = -1;
+    for (size_t k = 0; k < fold_training_frames.size() && fold < 0; ++k) {
+      const std::vector<int>& trained = fold_training_frames[k];
+      if (std::find(trained.begin(), trained.end(), frame) == trained.end())
+        fold = static_cast<int>(k);
+    }
+    if (fold < 0)
+      throw Error(flag + ": every fold trained on frame " + std::to_string(frame) +
+                  "; expected folds that each leave out some frames, every frame by one");
+    folds.push_back(fold);
+  }
+  return folds;
 }
 
 }  // namespace deepcap

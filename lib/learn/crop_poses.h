@@ -2,7 +2,9 @@
 // crop, posed in the model frame of the crop's camera (ModelFrameOfCamera) and placed by the
 // global alignment layer with the rays of every training camera of the frame (the t PoseNet's
 // own training loss uses). PoseNet is frozen, so the poses are computed once per crop, from the
-// crop without augmentation, and kept in RUN/posenet_poses.bin (a killed run reuses them).
+// crop without augmentation, and kept in RUN/posenet_poses.bin (a killed run reuses them). With
+// folds (PoseNet runs trained on parts of the frames), each crop is posed by one that did not
+// train on its frame.
 // This header keeps torch out of its includes.
 #pragma once
 
@@ -32,11 +34,23 @@ struct CropPose {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, world mm
 };
 
-// Per item of `cache` (empty dofs for items without a crop); `observations` per cache frame.
-std::vector<CropPose> PoseNetCropPoses(const std::string& posenet_run, const Character& character,
-                                       const Rig& rig, const CropCache& cache,
+// Per item of `cache` (empty dofs for items without a crop), from the PoseNet run
+// posenet_runs[run_of_item[i]] (run_of_item empty: every item from posenet_runs[0]);
+// `observations` per cache frame.
+std::vector<CropPose> PoseNetCropPoses(const std::vector<std::string>& posenet_runs,
+                                       const std::vector<int>& run_of_item,
+                                       const Character& character, const Rig& rig,
+                                       const CropCache& cache,
                                        const std::vector<FrameObservations>& observations,
                                        const std::string& device, const std::string& file,
                                        std::ostream& progress);
+
+// Cross-fitted poses: for each frame number of `frames`, the first of the folds (PoseNet runs,
+// given by the frame numbers each trained on) that did not train on it, so that DefNet trains
+// under the errors PoseNet makes on frames it has not seen. Throws Error naming `flag` and the
+// frame when every fold trained on it.
+std::vector<int> HeldOutFoldOfFrames(const std::vector<int>& frames,
+                                     const std::vector<std::vector<int>>& fold_training_frames,
+                                     const std::string& flag);
 
 }  // namespace deepcap

@@ -63,6 +63,7 @@ nlohmann::json OptionsToJson(const DefNetTrainingOptions& o, int world_size) {
                       {"seed", o.seed},
                       {"checkpoint_every", o.checkpoint_every}};
   if (o.posenet_on_augmented_crops) j["posenet_on_augmented_crops"] = true;
+  if (!o.pose_folds.empty()) j["pose_folds"] = o.pose_folds;
   if (world_size > 1) j["world_size"] = world_size;
   return j;
 }
@@ -82,6 +83,26 @@ void CheckOptions(const DefNetTrainingOptions& o) {
   if (!(o.silhouette_weight >= 0 && o.keypoint_graph_weight >= 0 && o.arap_weight >= 0))
     throw Error("train: expected non-negative loss weights");
   CheckLearningRateSchedule(o.lr_schedule);
+  if (!o.pose_folds.empty() && o.posenet_on_augmented_crops)
+    throw Error("--pose_folds: not with --posenet_on_augmented_crops (which poses by --posenet)");
+}
+
+// The frame numbers of `sequence` a fold (a PoseNet run) trained on, checked to share `posenet`'s
+// dataset and crops.
+std::vector<int> FoldTrainingFrames(const std::string& fold, const PoseNetRun& posenet,
+                                    const std::string& dataset, const Sequence& sequence) {
+  namespace fs = std::filesystem;
+  const nlohmann::json record = ReadJsonFile(fold + "/run.json");
+  const std::string what = "--pose_folds: " + fold;
+  if (record.value("net", "") != "posenet") throw Error(what + ": expected a PoseNet run");
+  const nlohmann::json options = record.value("options", nlohmann::json::object());
+  const std::string trained_on = options.value("dataset", "");
+  if (fs::weakly_canonical(trained_on) != fs::weakly_canonical(dataset))
+    throw Error(what + ": expected a run trained on " + dataset + ", found one on " + trained_on);
+  if (options.value("input", -1) != posenet.input ||
+      options.value("crop_margin", -1.0) != posenet.crop_margin)
+    throw Error(what + ": expected --posenet's crop size and margin");
+  return SelectFrameNumbers(options.value("frames", ""), sequence.info().frames, what + " frames");
 }
 
 // Links the PoseNet run's crop cache into the DefNet run when it has none: BuildCropCache then
@@ -120,6 +141,15 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     report << "train: " << options.posenet << " has no posenet.pt yet; its checkpoint at "
            << "iteration " << posenet.checkpoint_iteration << " poses DefNet's samples\n";
   const std::vector<int> frames = SelectSequenceFrames(sequence, options.frames);
+  std::vector<std::string> pose_runs = {options.posenet};
+  std::vector<int> fold_of_frame;  // index into pose_runs, per frame (folds only)
+  if (!options.pose_folds.empty()) {
+    pose_runs = SplitList(options.pose_folds);
+    std::vector<std::vector<int>> trained;
+    for (const std::string& fold : pose_runs)
+      trained.push_back(FoldTrainingFrames(fold, posenet, options.dataset, sequence));
+    fold_of_frame = HeldOutFoldOfFrames(frames, trained, "--pose_folds");
+  }
 
   if (!group.main()) WaitForRunFolder(group, options.out);
   std::filesystem::create_directories(options.out);
@@ -170,8 +200,18 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
       BuildCropCache(sequence, frames, observations, posenet.input, posenet.crop_margin,
                      options.out, report, options.use_masks);
   if (cache.valid.empty()) throw Error(options.dataset + ": no training crop has detections");
+  std::vector<int> run_of_item;
+  if (!options.pose_folds.empty()) {
+    std::vector<int> crops(pose_runs.size(), 0);
+    for (const CropItem& item : cache.items) run_of_item.push_back(fold_of_frame[item.frame_index]);
+    for (int i : cache.valid) ++crops[run_of_item[i]];
+    report << "train: cross-fitted poses:";
+    for (size_t k = 0; k < pose_runs.size(); ++k)
+      report << " " << pose_runs[k] << " poses " << crops[k] << " crops"
+             << (k + 1 < crops.size() ? "," : "\n");
+  }
   const std::vector<CropPose> poses =
-      PoseNetCropPoses(options.posenet, character, sequence.rig(), cache, observations,
+      PoseNetCropPoses(pose_runs, run_of_item, character, sequence.rig(), cache, observations,
                        options.device, options.out + "/posenet_poses.bin", report);
   const SilhouetteCache silhouettes(sequence, frames, options.silhouette_scale, report);
   const Rig& rig = silhouettes.rig();

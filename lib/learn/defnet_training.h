@@ -53,6 +53,12 @@ struct DefNetTrainingOptions {
   // The frozen PoseNet's pose of each sample from the augmented crop DefNet sees (one more
   // forward pass a step), instead of its pose of the un-augmented crop computed once.
   bool posenet_on_augmented_crops = false;
+  // Cross-fitted poses: PoseNet runs (comma-separated; `train --net=posenet --frames=...` on
+  // this dataset, with the crops of `posenet`) that each left out some training frames; each
+  // crop is posed by the first one that did not train on its frame, so DefNet learns under the
+  // larger errors PoseNet makes on frames it has not seen. Empty: `posenet`. (On the DDC recipe
+  // worse than `posenet`'s own poses: the folds' errors are not the full PoseNet's; README.)
+  std::string pose_folds;
   // A DefNet run whose weights start this one (fine-tuning; its graph must be this run's).
   std::string init_run;
   uint64_t seed = 1;

@@ -368,6 +368,11 @@ check "defnet needs a posenet run" fails_with "^deepcap train: error: --posenet"
   --net=defnet --dataset="$tmp" --out="$tmp/d"
 check "posenet refuses --posenet" fails_with "only for --net=defnet" "$bin" train --net=posenet \
   --posenet="$tmp" --dataset="$tmp" --out="$tmp/p"
+check "posenet refuses --pose_folds" fails_with "^deepcap train: error: --pose_folds: only for --net=defnet$" \
+  "$bin" train --net=posenet --pose_folds="$tmp" --dataset="$tmp" --out="$tmp/p"
+check "pose folds not with augmented poses" fails_with "^deepcap train: error: --pose_folds: not with" \
+  "$bin" train --net=defnet --posenet="$tmp" --pose_folds="$tmp" --posenet_on_augmented_crops \
+  --dataset="$tmp" --out="$tmp/d"
 check "unknown net" fails_with "expected posenet or defnet" "$bin" train --net=other
 check "defnet scale range" fails_with "silhouette_scale" "$bin" train --net=defnet \
   --posenet="$tmp" --dataset="$tmp" --out="$tmp/d" --silhouette_scale=2

@@ -38,6 +38,22 @@ TEST(SelectFrameNumbers, SelectsByNumberNotPosition) {
   EXPECT_EQ(SelectFrameNumbers("810,800", available), (std::vector<int>{810, 800}));
 }
 
+TEST(SelectFrameNumbers, ListsMixNumbersAndRanges) {
+  const std::vector<int> available = {800, 801, 802, 803, 805, 810};
+  EXPECT_EQ(SelectFrameNumbers("800:802,805:", available), (std::vector<int>{800, 801, 805, 810}));
+  EXPECT_EQ(SelectFrameNumbers("810,800:803:2", available), (std::vector<int>{810, 800, 802}));
+  try {
+    SelectFrameNumbers("800:802,806:809", available);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--frames '800:802,806:809': 806:809 selects no frame (the frame numbers are "
+              "800..810, 6 frames)");
+  }
+  EXPECT_THROW(SelectFrameNumbers("800:802,", available), Error);  // an empty item
+  EXPECT_THROW(SelectFrameNumbers("800:802,804", available), Error);
+}
+
 TEST(SelectFrameNumbers, ErrorsShowTheValidNumbers) {
   const std::vector<int> available = {800, 801, 802};
   try {

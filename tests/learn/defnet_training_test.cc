@@ -10,9 +10,11 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/frame_selection.h"
 #include "core/text_file.h"
 #include "io/deformation_io.h"
 #include "io/json_util.h"
+#include "io/sequence.h"
 #include "io/skeletool_meshes.h"
 #include "learn/posenet_adaptation.h"
 #include "learn/posenet_inference.h"
@@ -94,6 +96,41 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   ASSERT_EQ(first.size(), 2u);
   EXPECT_NE(first[1].substr(0, first[1].rfind(',')), whole[1].substr(0, whole[1].rfind(',')));
   EXPECT_TRUE(ReadJsonFile(augmented.out + "/run.json")["options"]["posenet_on_augmented_crops"]);
+
+  // Cross-fitted poses: two folds, each trained on two of the four frames, pose the crops of
+  // the frames they left out; other poses, so another loss, from the same samples.
+  std::vector<std::string> fold_runs;
+  const std::vector<int> numbers =
+      SelectFrameNumbers("", Sequence::Open(posenet.dataset).info().frames);
+  ASSERT_EQ(numbers.size(), 4u);
+  for (int k = 0; k < 2; ++k) {
+    PoseNetTrainingOptions fold = posenet;
+    fold.out = dir + "/fold" + std::to_string(k);
+    fold.frames = std::to_string(numbers[2 * k]) + "," + std::to_string(numbers[2 * k + 1]);
+    fold.iterations = 2;
+    ASSERT_TRUE(TrainPoseNet(fold, progress));
+    fold_runs.push_back(fold.out);
+  }
+  DefNetTrainingOptions folds = options;
+  folds.out = dir + "/folds";
+  folds.iterations = 1;
+  folds.pose_folds = fold_runs[0] + "," + fold_runs[1];
+  std::ostringstream fold_progress;
+  ASSERT_TRUE(TrainDefNet(folds, fold_progress));
+  EXPECT_NE(fold_progress.str().find("cross-fitted poses: " + fold_runs[0] + " poses 6 crops, " +
+                                     fold_runs[1] + " poses 6 crops"),
+            std::string::npos)
+      << fold_progress.str();
+  const std::vector<std::string> fold_first = LossColumns(folds.out + "/log.csv");
+  ASSERT_EQ(fold_first.size(), 2u);
+  EXPECT_NE(fold_first[1].substr(0, fold_first[1].rfind(',')),
+            whole[1].substr(0, whole[1].rfind(',')));
+  EXPECT_NE(ReadFileToString(folds.out + "/posenet_poses.bin"),
+            ReadFileToString(options.out + "/posenet_poses.bin"));
+  DefNetTrainingOptions one_fold = folds;  // a fold that trained on every frame poses nothing
+  one_fold.out = dir + "/one_fold";
+  one_fold.pose_folds = posenet.out;
+  EXPECT_THROW(TrainDefNet(one_fold, progress), Error);
 
   // Inference with both networks: deformation.json per frame, meshes unlike PoseNet's alone.
   PoseNetInferenceOptions infer{posenet.out, posenet.dataset, "cam01", "", dir + "/pose_only"};
