@@ -1,5 +1,6 @@
 // deepcap synth --recipe=datasets/NAME.json [--split=test] [--character=PATH] [--motion=PATH]
-//               [--retarget_map=FILE] [--frames=a:b[:step]] [--cameras=N] [--seed=S] --out=SEQ
+//               [--retarget_map=FILE] [--frames=a:b[:step]] [--cameras=N] [--seed=S]
+//               [--pose_copies=N] --out=SEQ
 // Renders a synthetic multi-view studio sequence (lib/synth/synthesizer.h); resumable.
 #include <cstdio>
 #include <iostream>
@@ -19,6 +20,10 @@ DEFINE_string(
     "synth: number of cameras (default: the recipe's); mvbl: camera names, comma-separated");
 DEFINE_int64(seed, -1, "random seed (-1: the recipe's)");
 DEFINE_int32(threads, 0, "worker threads (0: all cores)");
+DEFINE_int32(pose_copies, -1,
+             "augmented copies of the split's poses (a smooth random offset on every body DOF; "
+             "copy c of motion index i is frame c * motion frames + i; 0: none; -1: the "
+             "recipe's \"pose_augmentation\")");
 DEFINE_string(retarget_map, "",
               "synth, pose: a BVH motion's joint map (datasets/retarget/*.json; default: the "
               "recipe's, else the shipped map its joint names call for)");
@@ -47,6 +52,9 @@ int RunSynth() {
   options.seed = FLAGS_seed;
   options.out = FLAGS_out;
   options.threads = FLAGS_threads;
+  if (FLAGS_pose_copies < -1)
+    throw Error("--pose_copies: expected a count >= 0 (-1: the recipe's)");
+  options.pose_copies = FLAGS_pose_copies;
   if (!options.out.empty()) CheckOutputFolder(options.out);  // before minutes of work
   const SynthStats stats = deepcap::RunSynth(options, &std::cerr);
   nlohmann::json report;

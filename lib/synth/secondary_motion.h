@@ -34,6 +34,9 @@ class SecondaryMotion {
 
   // Advances by one frame. `skinned_nodes`: node positions without deformation (world mm);
   // `node_skinning`: the nodes' skinning transforms (for the canonical frame). Writes T (3K).
+  // Starts again at rest on the next frame's trajectory (a cut in the motion).
+  void Reset() { started_ = false; }
+
   void Step(const std::vector<Eigen::Vector3d>& skinned_nodes,
             const std::vector<RigidTransformd>& node_skinning,
             std::vector<double>* node_translation);

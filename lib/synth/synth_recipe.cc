@@ -55,6 +55,21 @@ SynthRecipe ReadSynthRecipe(const std::string& path) {
                   "': expected {\"motion\": path, \"frames\": \"a:b\"}");
     r.motions[split] = Resolve(path, entry["motion"].get<std::string>());
     r.frames[split] = entry.value("frames", "");
+    if (entry.contains("pose_augmentation")) {
+      const nlohmann::json& a = entry["pose_augmentation"];
+      const std::string where = path + ": split '" + split + "': \"pose_augmentation\"";
+      if (!a.is_object()) throw Error(where + ": expected {\"copies\": n, \"amplitude\": x}");
+      PoseAugmentationOptions& o = r.pose_augmentation[split];
+      Get(a, where, "copies", &o.copies);
+      Get(a, where, "amplitude", &o.amplitude);
+      Get(a, where, "min_frequency_hz", &o.min_frequency_hz);
+      Get(a, where, "max_frequency_hz", &o.max_frequency_hz);
+      if (o.copies < 0 || !(o.amplitude >= 0) || !(o.min_frequency_hz > 0) ||
+          !(o.max_frequency_hz >= o.min_frequency_hz))
+        throw Error(where +
+                    ": expected copies >= 0, amplitude >= 0 and 0 < min_frequency_hz <= "
+                    "max_frequency_hz");
+    }
   }
   if (j.contains("rig")) {
     const nlohmann::json& rig = j["rig"];

@@ -9,6 +9,7 @@
 
 #include "synth/appearance.h"
 #include "synth/background.h"
+#include "synth/pose_augmentation.h"
 #include "synth/secondary_motion.h"
 
 namespace deepcap {
@@ -23,6 +24,8 @@ struct SynthRecipe {
   double default_rigidity = 10.0;  // per-vertex rigidity when the character has no segmentation
   std::map<std::string, std::string> motions;  // split -> .motion or .bvh
   std::map<std::string, std::string> frames;   // split -> frame selection (core/frame_selection.h)
+  // split -> augmented copies of its poses ("pose_augmentation"; the seed is the recipe's)
+  std::map<std::string, PoseAugmentationOptions> pose_augmentation;
   std::string retarget_map;  // for BVH motions; empty ("auto"): picked from the BVH's joint names
   int cameras = 14;
   double ring_radius_mm = 3500.0;

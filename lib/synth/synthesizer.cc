@@ -34,6 +34,7 @@
 #include "render/mask_iou.h"
 #include "render/rasterizer.h"
 #include "synth/background.h"
+#include "synth/pose_augmentation.h"
 #include "synth/secondary_motion.h"
 
 namespace deepcap {
@@ -248,6 +249,11 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   scene.frames =
       ParseFrameSelection(options.frames.empty() ? recipe.frames[options.split] : options.frames,
                           scene.motion.NumFrames());
+  const int motion_frames = scene.motion.NumFrames();
+  PoseAugmentationOptions augmentation = recipe.pose_augmentation[options.split];
+  if (options.pose_copies >= 0) augmentation.copies = options.pose_copies;
+  augmentation.seed = recipe.seed;
+  scene.frames = AugmentPoses(character.skeleton, augmentation, scene.frames, &scene.motion);
   const DeformationLayer layer(character, scene.graph);
 
   // Secondary motion from the motion's first frame, so a frame's deformation does not depend on
@@ -261,6 +267,7 @@ SynthStats RunSynth(const SynthOptions& options, std::ostream* progress) {
   Eigen::AlignedBox3d volume;
   const int last = scene.frames.back();
   for (int f = 0, next = 0; f <= last; ++f) {
+    if (f > 0 && f % motion_frames == 0) simulation.Reset();  // an augmented copy starts
     ComputeWorldFromJoint(character.skeleton, scene.motion.frames[f].data(), &world_from_joint);
     layer.Evaluate(world_from_joint, nullptr, nullptr, nullptr, false, &skinned);
     simulation.Step(skinned.nodes, skinned.node_skinning, &node_translation);

@@ -26,6 +26,7 @@ struct SynthOptions {
   std::string motion;          // overrides the split's motion
   std::string retarget_map;    // overrides the recipe's map for a BVH motion
   int cameras = 0;             // 0: the recipe's
+  int pose_copies = -1;        // copies of augmented poses (pose_augmentation.h); -1: recipe's
   int64_t seed = -1;           // -1: the recipe's
   std::string out;             // the sequence folder
   int threads = 0;             // 0: hardware concurrency

@@ -147,6 +147,8 @@ sys.exit(not (a.keys()==b.keys() and max(abs(x-y) for f in a for n in a[f] for x
   check "synth needs a recipe" fails_with "--recipe" "$bin" synth --out="$tmp/seq2"
   check "synth unknown split" fails_with "no split 'nope'" "$bin" synth \
     --recipe="$here/datasets/cmu_bcn_studio.json" --split=nope --out="$tmp/seq3"
+  check "synth bad pose copies" fails_with "--pose_copies: expected a count >= 0" "$bin" synth \
+    --recipe="$here/datasets/cmu_bcn_studio.json" --pose_copies=-2 --out="$tmp/seq3"
   # key: masks from the images, scored against the sequence's exact ones; a second run keeps them.
   iou_above() { python3 -c "import json,sys; sys.exit(not json.load(open(sys.argv[1]))['iou_percent_mean'] > float(sys.argv[2]))" "$@"; }
   "$bin" key --dataset="$tmp/seq" --out="$tmp/keyed" > "$tmp/key.json" 2> /dev/null

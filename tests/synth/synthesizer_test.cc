@@ -9,10 +9,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "io/character_io.h"
+#include "io/deformation_io.h"
 #include "io/openpose.h"
 #include "io/points_json.h"
 #include "io/sequence.h"
 #include "io/skeletool_meshes.h"
+#include "io/skeletool_motion.h"
+#include "model/skeleton.h"
 #include "render/rasterizer.h"
 #include "small_ddc_recipe.h"
 #include "test_data.h"
@@ -99,6 +102,39 @@ TEST(Synthesizer, ResumedRunEqualsAnUninterruptedOne) {
     ++compared;
   }
   EXPECT_GT(compared, 3 * 4 * 3);
+}
+
+// Augmented copies of the poses are frames of their own (copy c of index i is c * N + i), with
+// the original's root and a simulation that starts again at rest, so the copy's first frame
+// carries no secondary motion from the original's last.
+TEST(Synthesizer, PoseCopiesAreFramesOfTheirOwnWithTheOriginalRoot) {
+  DEEPCAP_REQUIRE_FILE(testing::DdcPath("ddc.character"));
+  const std::string dir = testing::TempDir("synth_pose_copies");
+  SynthOptions options;
+  options.recipe = testing::WriteSmallDdcRecipe(dir);
+  options.cameras = 1;
+  options.frames = "0:400:200";
+  options.pose_copies = 1;
+  options.out = dir + "/seq";
+  EXPECT_EQ(RunSynth(options, nullptr).frames, 4);
+  const Character character = LoadCharacter(testing::DdcPath("ddc.character"));
+  const Motion source = ReadSkeletoolMotion(testing::DdcPath("skeletoolToGTPose/poseAngles.motion"),
+                                            character.skeleton.NumDofs());
+  const int n = source.NumFrames();
+  const Motion gt = ReadSkeletoolMotion(options.out + "/gt/motion.motion");
+  ASSERT_EQ(gt.frame_ids, (std::vector<int>{0, 200, n, n + 200}));
+  EXPECT_EQ(Sequence::Open(options.out).info().frames, gt.frame_ids);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::VectorXd& original = source.frames[200 * i];
+    EXPECT_TRUE(gt.frames[i].isApprox(original, 1e-5));
+    EXPECT_GT((gt.frames[2 + i] - original).norm(), 0.05);
+    for (int d : RootChainDofs(character.skeleton))
+      EXPECT_NEAR(gt.frames[2 + i][d], original[d], 1e-5) << d;
+  }
+  const DeformationSequence deformation = ReadDeformation(options.out + "/gt/deformation.json");
+  EXPECT_EQ(deformation.frames.at(0).translation.norm(), 0);  // at rest on the first frame
+  EXPECT_EQ(deformation.frames.at(n).translation.norm(), 0);
+  EXPECT_GT(deformation.frames.at(n + 200).translation.norm(), 0);
 }
 
 TEST(Synthesizer, DefaultSecondaryMotionCostsTheSkinnedSurfaceThreeIouPoints) {
