@@ -6,7 +6,8 @@
 // std_d is the DOF's standard deviation over the selected frames (so DOFs the capture never moves
 // stay put, and the test frames are not looked at), s_cd a sum of three sines of random phase and
 // frequency in [min_frequency_hz, max_frequency_hz], scaled to unit RMS. Root-chain DOFs (the
-// global translation, rotation and scale) are kept.
+// global translation, rotation and scale) are kept. On the DDC recipe two copies at 1.0 made
+// PoseNet worse on the test motion (README, "Monocular capture"), so no shipped recipe uses it.
 #pragma once
 
 #include <cstdint>

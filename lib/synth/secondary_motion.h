@@ -32,11 +32,11 @@ class SecondaryMotion {
  public:
   SecondaryMotion(const EmbeddedGraph& graph, const SecondaryMotionOptions& options, double fps);
 
-  // Advances by one frame. `skinned_nodes`: node positions without deformation (world mm);
-  // `node_skinning`: the nodes' skinning transforms (for the canonical frame). Writes T (3K).
   // Starts again at rest on the next frame's trajectory (a cut in the motion).
   void Reset() { started_ = false; }
 
+  // Advances by one frame. `skinned_nodes`: node positions without deformation (world mm);
+  // `node_skinning`: the nodes' skinning transforms (for the canonical frame). Writes T (3K).
   void Step(const std::vector<Eigen::Vector3d>& skinned_nodes,
             const std::vector<RigidTransformd>& node_skinning,
             std::vector<double>* node_translation);
