@@ -2,7 +2,7 @@
 //   [--input=128] [--iterations=N] [--batch=B] [--lr=X] [--cameras=LIST] [--frames=a:b[:step]]
 //   [--init=FILE] [--seed=S] [--threads=N] [--checkpoint_every=N] [--device=cpu]
 // deepcap train --net=defnet --posenet=RUN_P --dataset=SEQ --out=RUN_D [--graph=GRAPH]
-//   [--silhouette_scale=0.25] [--silhouette_cameras=N] [--pose_folds=RUN,RUN]
+//   [--silhouette_scale=0.5] [--silhouette_cameras=4] [--pose_folds=RUN,RUN]
 //   [the options above but backbone and input]
 // Trains PoseNet (lib/learn/posenet_training.h) or, with PoseNet frozen, DefNet
 // (lib/learn/defnet_training.h) with weak multi-view supervision: progress with ETA and the loss
@@ -27,8 +27,8 @@ DEFINE_string(posenet, "", "defnet: the trained PoseNet run (frozen) whose poses
 DEFINE_int32(graph_nodes, deepcap::DefNetTrainingOptions().graph_nodes,
              "defnet without --graph: nodes of the embedded graph built from the template");
 DEFINE_double(silhouette_scale, deepcap::DefNetTrainingOptions().silhouette_scale,
-              "defnet: resolution of the masks the silhouette term sees (0.25: a quarter)");
-DEFINE_int32(silhouette_cameras, 0,
+              "defnet: resolution of the masks the silhouette term sees (0.5: half)");
+DEFINE_int32(silhouette_cameras, deepcap::DefNetTrainingOptions().silhouette_cameras,
              "defnet: per sample, the silhouettes of a seeded random subset of this many cameras "
              "(0: all)");
 DEFINE_bool(init_from_posenet, true, "defnet: start DefNet's backbone from PoseNet's weights");
@@ -41,7 +41,7 @@ DEFINE_string(pose_folds, "",
 DEFINE_string(backbone, "resnet18", "resnet18, resnet34 or resnet50");
 DEFINE_int32(width, 64, "the backbone's first channel count (64: the standard networks)");
 DEFINE_int32(input, 128, "crop size in pixels (128: the CPU default; 256: the paper's)");
-DEFINE_int32(iterations, 0, "training iterations (0: 4000 for posenet, 1500 for defnet)");
+DEFINE_int32(iterations, 0, "training iterations (0: 8000 for posenet, 1500 for defnet)");
 DEFINE_int32(batch, 0,
              "train: samples per iteration (0: 32 for posenet, 16 for defnet); infer: frames per "
              "forward pass, for offline footage (0: 1; the same predictions to float rounding)");

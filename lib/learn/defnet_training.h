@@ -43,10 +43,10 @@ struct DefNetTrainingOptions {
   bool augment = true;
   bool use_masks = true;  // remove the crops' background (the silhouettes always need the masks)
   double crop_scale_jitter = 0.1, crop_shift_jitter = 0.05;
-  double silhouette_scale = 0.25;  // resolution of the masks the silhouette term sees
+  double silhouette_scale = 0.5;  // resolution of the masks the silhouette term sees
   // Per sample, the silhouettes of a seeded subset of this many cameras, the term scaled by
   // cameras / subset (its expectation is the term over all); 0: all.
-  int silhouette_cameras = 0;
+  int silhouette_cameras = 4;
   double silhouette_weight = 1.0, keypoint_graph_weight = 1.0;
   double arap_weight = 0.1;       // MVBL's (solve/mvbl.h)
   bool init_from_posenet = true;  // the backbone starts from PoseNet's weights

@@ -41,7 +41,7 @@ struct PoseNetTrainingOptions {
   std::string backbone = "resnet18";
   int width = 64;  // the backbone's first channel count (64: the standard networks)
   int input = 128;
-  int iterations = 4000;
+  int iterations = 8000;
   int batch = 32;
   double lr = 1e-4;                    // Adam's base rate
   std::string lr_schedule = "cosine";  // learn/learning_rate.h

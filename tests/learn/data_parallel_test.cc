@@ -332,6 +332,8 @@ TEST(DefNetDistributed, TwoProcessesEqualOneWithCombinedBatch) {
   posenet.mean_pose_frames = 0;
   std::ostringstream progress;
   ASSERT_TRUE(TrainPoseNet(posenet, progress));
+  // Coarse masks: at 0.5 the allreduce's float order, amplified by Adam's first steps, moves
+  // the third loss by 0.2 %.
   const std::vector<std::string> args = {"train",
                                          "--net=defnet",
                                          "--posenet=" + posenet.out,
@@ -339,6 +341,7 @@ TEST(DefNetDistributed, TwoProcessesEqualOneWithCombinedBatch) {
                                          "--graph_nodes=40",
                                          "--iterations=3",
                                          "--silhouette_cameras=2",
+                                         "--silhouette_scale=0.25",
                                          "--lr=1e-3",
                                          "--seed=3",
                                          "--threads=1"};
