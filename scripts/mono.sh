@@ -64,8 +64,9 @@ stage "context rows: MVBL (all cameras; pose stage, and both stages), the true p
 "$bin" mvbl --dataset="$out/test" --stages=pose --out="$out/mvbl" > /dev/null
 "$bin" mvbl --dataset="$out/test" "${graph[@]}" --out="$out/mvbl_full" > /dev/null
 mkdir -p "$out/true_pose" "$out/mean_pose"
-character=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['character'])" \
-  "$out/test/sequence.json")
+# sequence.json names the character relative to the sequence's folder.
+character=$(python3 -c "import json,os,sys; print(os.path.join(os.path.dirname(sys.argv[1]),
+  json.load(open(sys.argv[1]))['character']))" "$out/test/sequence.json")
 "$bin" pose --character="$character" --motion="$out/test/gt/motion.motion" \
   --landmarks_out="$out/true_pose/landmarks3d.json" --meshes_out="$out/true_pose/meshes.meshes" \
   > /dev/null
