@@ -35,6 +35,12 @@ DEFINE_bool(init_from_posenet, true, "defnet: start DefNet's backbone from PoseN
 DEFINE_bool(posenet_on_augmented_crops, false,
             "defnet: pose each sample by PoseNet on the augmented crop DefNet sees (one more "
             "forward pass a step) instead of once per crop without augmentation");
+DEFINE_bool(pose_input, false,
+            "defnet: pose-conditioned, the network also sees the posed template rendered into its "
+            "crop (coverage and rest-frame position per pixel)");
+DEFINE_double(pose_perturbation, 0,
+              "defnet: Gaussian noise (rad) on each sample's regressed DOFs, t aligned again, so "
+              "that a pose-conditioned DefNet learns to correct poses as wrong as on new motion");
 DEFINE_string(pose_folds, "",
               "defnet: PoseNet runs (comma-separated) trained on parts of the frames; each crop "
               "is posed by one that did not train on its frame (cross-fitted poses)");
@@ -126,6 +132,8 @@ int RunTrainDefNet() {
   options.init_from_posenet = FLAGS_init_from_posenet;
   options.posenet_on_augmented_crops = FLAGS_posenet_on_augmented_crops;
   options.pose_folds = FLAGS_pose_folds;
+  options.pose_input = FLAGS_pose_input;
+  options.pose_perturbation = FLAGS_pose_perturbation;
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
   options.threads = FLAGS_threads;
   options.checkpoint_every = FLAGS_checkpoint_every;

@@ -32,13 +32,26 @@ bool CropAroundDetections(const std::vector<Eigen::Vector3d>& detections, double
   return true;
 }
 
+cv::Matx23d CropFromImage(const CropBox& box, int output_size) {
+  // crop = s (image - x0) - 0.5, as CropBox::ToCrop.
+  const double s = output_size / box.size;
+  return cv::Matx23d(s, 0, -s * box.x0 - 0.5, 0, s, -s * box.y0 - 0.5);
+}
+
+cv::Matx23d ComposeAffine(const cv::Matx23d& outer, const cv::Matx23d& inner) {
+  const cv::Matx33d a(outer(0, 0), outer(0, 1), outer(0, 2), outer(1, 0), outer(1, 1), outer(1, 2),
+                      0, 0, 1);
+  const cv::Matx33d b(inner(0, 0), inner(0, 1), inner(0, 2), inner(1, 0), inner(1, 1), inner(1, 2),
+                      0, 0, 1);
+  const cv::Matx33d c = a * b;
+  return cv::Matx23d(c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1), c(1, 2));
+}
+
 cv::Mat CropImage(const cv::Mat& image, const cv::Mat& mask, const CropBox& box, int output_size) {
   if (output_size < 1 || !(box.size > 0)) throw Error("CropImage: expected a positive size");
   if (!mask.empty() && (mask.type() != CV_8U || mask.size() != image.size()))
     throw Error("CropImage: expected a CV_8U mask of the image's size");
-  // crop = s (image - x0) - 0.5, as CropBox::ToCrop.
-  const double s = output_size / box.size;
-  const cv::Matx23d crop_from_image(s, 0, -s * box.x0 - 0.5, 0, s, -s * box.y0 - 0.5);
+  const cv::Matx23d crop_from_image = CropFromImage(box, output_size);
   cv::Mat crop;
   cv::warpAffine(image, crop, crop_from_image, cv::Size(output_size, output_size), cv::INTER_LINEAR,
                  cv::BORDER_CONSTANT, cv::Scalar::all(0));
@@ -90,7 +103,8 @@ void JitterColours(const ColourJitter& jitter, std::mt19937* rng, cv::Mat* bgr) 
   bgr->setTo(cv::Scalar::all(0), background);
 }
 
-void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr) {
+void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr,
+                        cv::Matx23d* out_from_in_result) {
   if (bgr->empty() || bgr->rows != bgr->cols) throw Error("JitterCropGeometry: expected a square");
   auto uniform = [&](double x) { return std::uniform_real_distribution<double>(-x, x)(*rng); };
   const double zoom = 1.0 + uniform(jitter.scale);
@@ -101,13 +115,16 @@ void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv:
   cv::warpAffine(*bgr, out, out_from_in, bgr->size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
                  cv::Scalar::all(0));
   *bgr = out;
+  if (out_from_in_result) *out_from_in_result = out_from_in;
 }
 
 cv::Mat AugmentCrop(const cv::Mat& crop, bool colours, const CropGeometryJitter& geometry,
-                    std::mt19937* rng) {
+                    std::mt19937* rng, cv::Matx23d* out_from_in) {
   cv::Mat out = crop.clone();
+  if (out_from_in) *out_from_in = cv::Matx23d(1, 0, 0, 0, 1, 0);
   if (colours) JitterColours(ColourJitter(), rng, &out);
-  if (geometry.scale > 0 || geometry.shift > 0) JitterCropGeometry(geometry, rng, &out);
+  if (geometry.scale > 0 || geometry.shift > 0)
+    JitterCropGeometry(geometry, rng, &out, out_from_in);
   return out;
 }
 

@@ -45,11 +45,20 @@ void JitterColours(const ColourJitter& jitter, std::mt19937* rng, cv::Mat* bgr);
 struct CropGeometryJitter {
   double scale = 0.1, shift = 0.05;
 };
-void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr);
+// `out_from_in`, when not null, receives the jitter's affine map of crop pixels.
+void JitterCropGeometry(const CropGeometryJitter& jitter, std::mt19937* rng, cv::Mat* bgr,
+                        cv::Matx23d* out_from_in = nullptr);
+
+// The affine map from image pixels to the pixels of the box's crop (CropBox::ToCrop).
+cv::Matx23d CropFromImage(const CropBox& box, int output_size);
+
+// The affine map `outer` after `inner` (outer(inner(p))).
+cv::Matx23d ComposeAffine(const cv::Matx23d& outer, const cv::Matx23d& inner);
 
 // A training sample's input from a cached crop: a copy, colour-jittered when `colours`, then
 // geometrically jittered unless both ranges are 0, both drawn from `rng` in that order.
+// `out_from_in`, when not null, receives the geometric jitter (the identity without one).
 cv::Mat AugmentCrop(const cv::Mat& crop, bool colours, const CropGeometryJitter& geometry,
-                    std::mt19937* rng);
+                    std::mt19937* rng, cv::Matx23d* out_from_in = nullptr);
 
 }  // namespace deepcap

@@ -130,4 +130,18 @@ std::vector<int> HeldOutFoldOfFrames(const std::vector<int>& frames,
   return folds;
 }
 
+Eigen::VectorXd PerturbedDofs(const Skeleton& skeleton, const Eigen::VectorXd& dofs,
+                              const std::vector<int>& regressed, const std::vector<double>& noise) {
+  if (noise.size() != regressed.size())
+    throw Error("PerturbedDofs: expected one noise value per regressed DOF");
+  Eigen::VectorXd out = dofs;
+  for (size_t j = 0; j < regressed.size(); ++j) {
+    const Dof& dof = skeleton.dofs.at(regressed[j]);
+    double& x = out[regressed[j]];
+    x += noise[j];
+    if (dof.has_limits) x = std::clamp(x, dof.lower, dof.upper);
+  }
+  return out;
+}
+
 }  // namespace deepcap

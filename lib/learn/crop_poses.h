@@ -45,6 +45,11 @@ std::vector<CropPose> PoseNetCropPoses(const std::vector<std::string>& posenet_r
                                        const std::string& device, const std::string& file,
                                        std::ostream& progress);
 
+// `dofs` with noise[j] added to DOF regressed[j], each clamped to its joint limits when it has
+// them (DefNet's --pose_perturbation).
+Eigen::VectorXd PerturbedDofs(const Skeleton& skeleton, const Eigen::VectorXd& dofs,
+                              const std::vector<int>& regressed, const std::vector<double>& noise);
+
 // Cross-fitted poses: for each frame number of `frames`, the first of the folds (PoseNet runs,
 // given by the frame numbers each trained on) that did not train on it, so that DefNet trains
 // under the errors PoseNet makes on frames it has not seen. Throws Error naming `flag` and the

@@ -33,7 +33,12 @@ DefNetPredictor::DefNetPredictor(const Character& character, const std::string& 
     throw Error(run_dir + "/graph.json: expected " + run.at("num_nodes").dump() + " nodes");
   input_ = run.at("input");
   margin_ = run.at("crop_margin");
-  network_->net = DefNet(ParseResNetDepth(run.at("backbone")), run.at("width"), graph_.NumNodes());
+  pose_channels_ = run.value("pose_channels", 0);
+  if (pose_channels_ != 0 && pose_channels_ != kPoseInputChannels)
+    throw Error(path + ": expected pose_channels 0 or " + std::to_string(kPoseInputChannels));
+  if (pose_channels_ > 0) renderer_ = std::make_unique<PoseInputRenderer>(character);
+  network_->net = DefNet(ParseResNetDepth(run.at("backbone")), run.at("width"), graph_.NumNodes(),
+                         pose_channels_);
   checkpoint_iteration_ = LoadRunWeights(run_dir, "defnet.pt", *network_->net);
   network_->device = torch::Device(device);
   network_->net->to(network_->device);
@@ -43,29 +48,17 @@ DefNetPredictor::DefNetPredictor(const Character& character, const std::string& 
 
 DefNetPredictor::~DefNetPredictor() = default;
 
-void DefNetPredictor::Predict(const cv::Mat& crop, std::vector<double>* node_euler,
-                              std::vector<double>* node_translation) {
-  torch::NoGradGuard no_grad;
-  const torch::Tensor out =
-      network_->net->forward(CropToInput(crop).unsqueeze(0).to(network_->device))
-          .to(torch::kCPU, torch::kDouble)
-          .contiguous();
-  const double* v = out.data_ptr<double>();
-  const int n = 3 * graph_.NumNodes();
-  node_euler->assign(v, v + n);
-  node_translation->assign(v + n, v + 2 * n);
-}
-
-double DefNetPredictor::Deform(MonocularPose* pose, std::vector<double>* node_euler,
+double DefNetPredictor::Deform(const Camera& camera, MonocularPose* pose,
+                               std::vector<double>* node_euler,
                                std::vector<double>* node_translation) {
   std::vector<std::vector<double>> eulers, translations;
-  const double ms = DeformAll({pose}, &eulers, &translations);
+  const double ms = DeformAll(camera, {pose}, &eulers, &translations);
   *node_euler = std::move(eulers[0]);
   *node_translation = std::move(translations[0]);
   return ms;
 }
 
-double DefNetPredictor::DeformAll(const std::vector<MonocularPose*>& poses,
+double DefNetPredictor::DeformAll(const Camera& camera, const std::vector<MonocularPose*>& poses,
                                   std::vector<std::vector<double>>* node_euler,
                                   std::vector<std::vector<double>>* node_translation) {
   node_euler->assign(poses.size(), {});
@@ -76,7 +69,15 @@ double DefNetPredictor::DeformAll(const std::vector<MonocularPose*>& poses,
   {
     torch::NoGradGuard no_grad;
     std::vector<torch::Tensor> inputs;
-    for (const MonocularPose* pose : poses) inputs.push_back(CropToInput(pose->crop));
+    for (const MonocularPose* pose : poses) {
+      if (!renderer_) {
+        inputs.push_back(CropToInput(pose->crop));
+        continue;
+      }
+      const cv::Mat& channels = renderer_->Render(camera, CropFromImage(pose->crop_box, input_),
+                                                  input_, pose->vertices_in_world);
+      inputs.push_back(CropAndPoseToInput(pose->crop, channels));  // a copy
+    }
     out = network_->net->forward(torch::stack(inputs).to(network_->device))
               .to(torch::kCPU, torch::kDouble)
               .contiguous();

@@ -20,6 +20,7 @@
 #include "io/graph_io.h"
 #include "io/json_util.h"
 #include "io/sequence.h"
+#include "layers/posed_surface.h"
 #include "learn/crop.h"
 #include "learn/crop_cache.h"
 #include "learn/crop_poses.h"
@@ -27,6 +28,7 @@
 #include "learn/defnet.h"
 #include "learn/energy_bridge.h"
 #include "learn/learning_rate.h"
+#include "learn/pose_input.h"
 #include "learn/posenet.h"
 #include "learn/posenet_input.h"
 #include "learn/silhouette_cache.h"
@@ -64,6 +66,8 @@ nlohmann::json OptionsToJson(const DefNetTrainingOptions& o, int world_size) {
                       {"checkpoint_every", o.checkpoint_every}};
   if (o.posenet_on_augmented_crops) j["posenet_on_augmented_crops"] = true;
   if (!o.pose_folds.empty()) j["pose_folds"] = o.pose_folds;
+  if (o.pose_input) j["pose_input"] = true;
+  if (o.pose_perturbation > 0) j["pose_perturbation"] = o.pose_perturbation;
   if (world_size > 1) j["world_size"] = world_size;
   return j;
 }
@@ -83,6 +87,9 @@ void CheckOptions(const DefNetTrainingOptions& o) {
   if (!(o.silhouette_weight >= 0 && o.keypoint_graph_weight >= 0 && o.arap_weight >= 0))
     throw Error("train: expected non-negative loss weights");
   CheckLearningRateSchedule(o.lr_schedule);
+  if (!(o.pose_perturbation >= 0)) throw Error("--pose_perturbation: expected a value >= 0");
+  if ((o.pose_input || o.pose_perturbation > 0) && o.posenet_on_augmented_crops)
+    throw Error("--posenet_on_augmented_crops: not with --pose_input or --pose_perturbation");
   if (!o.pose_folds.empty() && o.posenet_on_augmented_crops)
     throw Error("--pose_folds: not with --posenet_on_augmented_crops (which poses by --posenet)");
 }
@@ -190,6 +197,8 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   if (!std::filesystem::exists(graph_path) && group.main()) WriteEmbeddedGraph(graph_path, graph);
   const int nodes = graph.NumNodes();
   run["num_nodes"] = nodes;
+  const int pose_channels = options.pose_input ? kPoseInputChannels : 0;
+  if (pose_channels > 0) run["pose_channels"] = pose_channels;
 
   // Data: detections, crops (PoseNet's when it has them), PoseNet's poses, small masks.
   std::vector<FrameObservations> observations;
@@ -227,13 +236,10 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   }
 
   torch::manual_seed(options.seed);
-  DefNet net(ParseResNetDepth(posenet_options.at("backbone")), posenet_options.at("width"), nodes);
+  DefNet net(ParseResNetDepth(posenet_options.at("backbone")), posenet_options.at("width"), nodes,
+             pose_channels);
   if (fresh && group.main() && options.init_from_posenet && options.init_run.empty()) {
-    torch::NoGradGuard no_grad;
-    const auto from = posenet.net->backbone()->named_parameters(true);
-    for (auto& p : net->backbone()->named_parameters(true)) p.value().copy_(from[p.key()]);
-    const auto from_buffers = posenet.net->backbone()->named_buffers(true);
-    for (auto& b : net->backbone()->named_buffers(true)) b.value().copy_(from_buffers[b.key()]);
+    net->InitialiseBackboneFrom(posenet.net->backbone());
     progress << "train: DefNet's backbone starts from " << options.posenet << "\n";
   }
   if (fresh && group.main() && !options.init_run.empty()) {
@@ -312,11 +318,23 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   std::vector<std::vector<int>> sample_cameras(batch);
   std::vector<int> all_cameras(rig.Size());
   std::iota(all_cameras.begin(), all_cameras.end(), 0);
+  std::vector<cv::Mat> crops(batch);
+  std::vector<cv::Matx23d> jitters(batch);
+  // Pose conditioning and perturbation: each sample's pose, DOF noise and renderer.
+  const bool own_poses = options.pose_input || options.pose_perturbation > 0;
+  std::vector<CropPose> sample_poses(batch);
+  std::vector<std::vector<double>> noise(batch);
+  std::vector<std::unique_ptr<PoseInputRenderer>> renderers;
+  if (options.pose_input)
+    for (int b = 0; b < batch; ++b)
+      renderers.push_back(std::make_unique<PoseInputRenderer>(character));
+  std::vector<double> perturbation_mm(batch, 0.0);
   for (int iteration = start; iteration < options.iterations; ++iteration) {
     if (options.stop_after >= 0 && done == options.stop_after) return false;
     const auto step_start = Clock::now();
     const double collective_start = group.CollectiveSeconds();
     std::vector<torch::Tensor> images;
+    images.reserve(batch);
     for (int combined = 0; combined < ranks * batch; ++combined) {
       // Every process draws the whole combined batch, as one process would; each keeps its slice.
       const int item = cache.valid[pick(rng)];
@@ -325,14 +343,17 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
       const int b = combined % batch;
       items[b] = item;
       std::mt19937 sample_rng(sample_seed);
-      images.push_back(CropToInput(
-          AugmentCrop(cache.Crop(items[b]), options.augment,
-                      {options.crop_scale_jitter, options.crop_shift_jitter}, &sample_rng)));
+      crops[b] = AugmentCrop(cache.Crop(items[b]), options.augment,
+                             {options.crop_scale_jitter, options.crop_shift_jitter}, &sample_rng,
+                             &jitters[b]);
       sample_cameras[b] = all_cameras;
       if (subset < rig.Size()) {
         std::shuffle(sample_cameras[b].begin(), sample_cameras[b].end(), sample_rng);
         sample_cameras[b].resize(subset);
       }
+      noise[b].assign(options.pose_perturbation > 0 ? posenet.regressed.size() : 0, 0.0);
+      std::normal_distribution<double> gaussian(0.0, options.pose_perturbation);
+      for (double& n : noise[b]) n = gaussian(sample_rng);
     }
     // Each sample's observations: its frame's detections and the distance fields of its cameras.
     at::parallel_for(0, batch, 1, [&](int64_t from, int64_t to) {
@@ -348,11 +369,51 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
           o.distance_fields[c] = DistanceField(silhouettes.Mask(item.frame_index, c));
       }
     });
+    if (own_poses) {
+      at::parallel_for(0, batch, 1, [&](int64_t from, int64_t to) {
+        for (int64_t b = from; b < to; ++b) {
+          const CropItem& item = cache.items[items[b]];
+          CropPose& pose = sample_poses[b];
+          pose = poses[items[b]];
+          if (!noise[b].empty()) {
+            pose.dofs = PerturbedDofs(character.skeleton, pose.dofs, posenet.regressed, noise[b]);
+            std::vector<Eigen::Vector3d> before, after;  // the landmarks, first batch only
+            if (done == 0)
+              AlignedTranslation(character, poses[items[b]].dofs,
+                                 batch_observations[b].world_from_model, sequence.rig(),
+                                 observations[item.frame_index].keypoints, &before);
+            pose.translation = AlignedTranslation(
+                character, pose.dofs, batch_observations[b].world_from_model, sequence.rig(),
+                observations[item.frame_index].keypoints, done == 0 ? &after : nullptr);
+            double sum = 0;
+            for (size_t m = 0; m < after.size(); ++m) sum += (after[m] - before[m]).norm();
+            perturbation_mm[b] = after.empty() ? 0 : sum / after.size();
+          }
+
+          if (options.pose_input) {
+            std::vector<Eigen::Vector3d> vertices =
+                PosedSurface(character, nullptr, pose.dofs, Eigen::Vector3d::Zero(), {}, {});
+            for (Eigen::Vector3d& x : vertices)
+              x = batch_observations[b].world_from_model * x + pose.translation;
+            renderers[b]->Render(sequence.rig().cameras[item.camera],
+                                 ComposeAffine(jitters[b], CropFromImage(item.box, cache.size)),
+                                 cache.size, vertices);
+          }
+        }
+      });
+      if (done == 0 && options.pose_perturbation > 0)
+        report << "train: the pose perturbation moves the landmarks by "
+               << std::accumulate(perturbation_mm.begin(), perturbation_mm.end(), 0.0) / batch
+               << " mm on average (first batch)\n";
+    }
     for (int b = 0; b < batch; ++b) {
+      images.push_back(options.pose_input ? CropAndPoseToInput(crops[b], renderers[b]->channels())
+                                          : CropToInput(crops[b]));
+      const CropPose& pose = own_poses ? sample_poses[b] : poses[items[b]];
       samples[b] = EnergySample();
       samples[b].observations = &batch_observations[b];
-      samples[b].dofs = poses[items[b]].dofs.data();
-      samples[b].translation = poses[items[b]].translation.data();
+      samples[b].dofs = pose.dofs.data();
+      samples[b].translation = pose.translation.data();
     }
     if (options.posenet_on_augmented_crops) {
       // The frozen PoseNet on the very input DefNet sees, as at test time.

@@ -4,7 +4,8 @@
 // template (Eq. 10), and the loss is L_sil over the training cameras' masks (at the reduced
 // resolution of learn/silhouette_cache.h), L_kpg over their detections and L_arap, evaluated by
 // the Ceres functors MVBL's deformation stage solves with, through the energy bridge (J^T r
-// w.r.t. A and T).
+// w.r.t. A and T). Options change what each sample's pose is (perturbed) and what the network
+// sees (the crop, or the crop and the posed template rendered into it: learn/pose_input.h).
 // The run folder RUN_D holds, as a PoseNet run does (learn/posenet_training.h):
 //   run.json, crops.bin/.json (linked from the PoseNet run when it holds the same crops),
 //   graph.json (the embedded graph the outputs belong to), posenet_poses.bin, log.csv
@@ -59,6 +60,14 @@ struct DefNetTrainingOptions {
   // larger errors PoseNet makes on frames it has not seen. Empty: `posenet`. (On the DDC recipe
   // worse than `posenet`'s own poses: the folds' errors are not the full PoseNet's; README.)
   std::string pose_folds;
+  // A pose-conditioned DefNet (learn/pose_input.h): besides the crop, the network sees the
+  // undeformed template at its sample's pose rendered into the crop (geometric jitter included).
+  bool pose_input = false;
+  // Each sample's pose is its crop's pose with seeded Gaussian noise of this standard deviation
+  // (DOF units: rad) on every regressed DOF, kept within the joint limits, and t aligned again:
+  // DefNet then trains under pose errors as large as PoseNet's on motion it has not seen, which
+  // only a pose-conditioned DefNet can tell apart. 0: off.
+  double pose_perturbation = 0;
   // A DefNet run whose weights start this one (fine-tuning; its graph must be this run's).
   std::string init_run;
   uint64_t seed = 1;

@@ -36,6 +36,8 @@ bool AdaptDefNet(const PoseNetAdaptationOptions& options, const std::string& inp
   train.silhouette_weight = o.at("weights").at(0);
   train.keypoint_graph_weight = o.at("weights").at(1);
   train.arap_weight = o.at("weights").at(2);
+  train.pose_input = o.value("pose_input", false);
+  train.pose_perturbation = o.value("pose_perturbation", 0.0);
   train.init_from_posenet = false;
   train.init_run = options.defnet;
   train.seed = options.seed;

@@ -150,7 +150,7 @@ void InferPoseNet(const PoseNetInferenceOptions& options, std::ostream& progress
     double defnet_ms = 0;
     if (defnet && !placed.empty()) {
       std::vector<std::vector<double>> eulers, translations;
-      defnet_ms = defnet->DeformAll(placed, &eulers, &translations);
+      defnet_ms = defnet->DeformAll(cam, placed, &eulers, &translations);
       for (size_t p = 0; p < placed.size(); ++p) {
         const size_t f = placed_frames[p];
         NodeDeformation& d = predictions[f].deformation;

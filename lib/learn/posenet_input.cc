@@ -19,4 +19,14 @@ at::Tensor CropToInput(const cv::Mat& bgr) {
   return (t - mean) / std;
 }
 
+at::Tensor CropAndPoseToInput(const cv::Mat& bgr, const cv::Mat& pose_channels) {
+  if (pose_channels.type() != CV_32FC4 || !pose_channels.isContinuous() ||
+      pose_channels.size() != bgr.size())
+    throw Error("CropAndPoseToInput: expected continuous CV_32FC4 channels of the crop's size");
+  const torch::Tensor pose =
+      torch::from_blob(pose_channels.data, {bgr.rows, bgr.cols, 4}, torch::kFloat)
+          .permute({2, 0, 1});
+  return torch::cat({CropToInput(bgr), pose}, 0);
+}
+
 }  // namespace deepcap

@@ -55,6 +55,7 @@ bool PoseNetPredictor::Crop(const cv::Mat& image, const cv::Mat& mask,
   CropBox box;
   if (!CropAroundDetections(detections, margin_, kMinKeypointConfidence, &box)) return false;
   pose->crop = CropImage(image, mask, box, input_);
+  pose->crop_box = box;
   pose->crop_ms = MillisecondsSince(start);
   return true;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/rigid_transform.h"
+#include "learn/crop.h"
 #include "model/camera.h"
 #include "model/character.h"
 
@@ -23,7 +24,8 @@ struct MonocularPose {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, mm
   std::vector<Eigen::Vector3d> landmarks_in_world;
   std::vector<Eigen::Vector3d> vertices_in_world;
-  cv::Mat crop;  // the network's input (input x input BGR), for DefNet
+  cv::Mat crop;      // the network's input (input x input BGR), for DefNet
+  CropBox crop_box;  // the crop's box in the camera's image
   double crop_ms = 0, network_ms = 0, alignment_skinning_ms = 0;
 };
 

@@ -256,7 +256,8 @@ void BM_MonocularFrame(benchmark::State& state) {
     for (MonocularPose& pose : poses) predictor.Crop(image, mask, detections, &pose);
     predictor.Regress(pointers);
     for (MonocularPose& pose : poses) predictor.Place(camera, detections, &pose);
-    if (defnet) deformation += batch * defnet->DeformAll(pointers, &node_euler, &node_translation);
+    if (defnet)
+      deformation += batch * defnet->DeformAll(camera, pointers, &node_euler, &node_translation);
     for (const MonocularPose& pose : poses) {
       crop += pose.crop_ms;
       network += pose.network_ms;

@@ -138,5 +138,41 @@ TEST(Crop, AugmentCropCopiesThenJittersColoursThenGeometryFromOneStream) {
   EXPECT_EQ(a(), b());  // both drew the same numbers
 }
 
+TEST(Crop, GeometricJitterReportsTheMapItApplied) {
+  // A white dot lands where the reported map sends its centre; without jitter the map is 1.
+  cv::Mat crop = cv::Mat::zeros(65, 65, CV_8UC3);
+  cv::circle(crop, cv::Point(20, 40), 2, cv::Scalar::all(255), cv::FILLED);
+  std::mt19937 rng(11);
+  cv::Matx23d map;
+  AugmentCrop(crop, true, {0, 0}, &rng, &map);
+  EXPECT_EQ(map, cv::Matx23d(1, 0, 0, 0, 1, 0));
+  for (int trial = 0; trial < 5; ++trial) {
+    const cv::Mat out = AugmentCrop(crop, false, {0.3, 0.1}, &rng, &map);
+    EXPECT_NE(map, cv::Matx23d(1, 0, 0, 0, 1, 0));
+    const cv::Vec2d to = map * cv::Vec3d(20, 40, 1);
+    cv::Mat grey;
+    cv::cvtColor(out, grey, cv::COLOR_BGR2GRAY);
+    cv::Point brightest;
+    cv::minMaxLoc(grey, nullptr, nullptr, nullptr, &brightest);
+    EXPECT_NEAR(brightest.x, to[0], 1.5) << trial;
+    EXPECT_NEAR(brightest.y, to[1], 1.5) << trial;
+  }
+}
+
+TEST(Crop, ComposedMapsApplyTheInnerFirst) {
+  const cv::Matx23d inner(2, 0, 3, 0, 0.5, -1), outer(0.5, 0, 10, 0, 3, 2);
+  const cv::Vec3d p(4, 6, 1);
+  const cv::Vec2d once = inner * p;
+  const cv::Vec2d expected = outer * cv::Vec3d(once[0], once[1], 1);
+  const cv::Vec2d composed = ComposeAffine(outer, inner) * p;
+  EXPECT_NEAR(composed[0], expected[0], 1e-12);
+  EXPECT_NEAR(composed[1], expected[1], 1e-12);
+  // The crop map of a box is ToCrop's.
+  const CropBox box{100, 50, 300};
+  const cv::Vec2d mapped = CropFromImage(box, 64) * cv::Vec3d(170, 220, 1);
+  EXPECT_NEAR(mapped[0], box.ToCrop({170, 220}, 64).x(), 1e-12);
+  EXPECT_NEAR(mapped[1], box.ToCrop({170, 220}, 64).y(), 1e-12);
+}
+
 }  // namespace
 }  // namespace deepcap

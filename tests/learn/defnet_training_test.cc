@@ -1,6 +1,7 @@
 // DefNet's training, inference and adaptation on a tiny synthetic sequence (3 cameras, 4 frames of
 // the DDC actor) with a narrow network, small crops and a 40-node graph: the run's files, exact
-// resume, the deformed meshes of `infer --defnet`, and DefNet adapted on one view.
+// resume, the deformed meshes of `infer --defnet`, and DefNet adapted on one view, plain and
+// pose-conditioned.
 #include "learn/defnet_training.h"
 
 #include <gtest/gtest.h>
@@ -31,6 +32,50 @@ std::vector<std::string> LossColumns(const std::string& log_csv) {
   return rows;
 }
 
+// A tiny DefNet run on the tiny PoseNet run's sequence (40 nodes, batch 3, 2 cameras' silhouettes).
+DefNetTrainingOptions TinyDefNetRun(const PoseNetTrainingOptions& posenet, const std::string& out,
+                                    int iterations, int checkpoint_every, uint64_t seed) {
+  DefNetTrainingOptions options;
+  options.posenet = posenet.out;
+  options.dataset = posenet.dataset;
+  options.out = out;
+  options.graph_nodes = 40;
+  options.iterations = iterations;
+  options.batch = 3;
+  options.threads = 2;
+  options.checkpoint_every = checkpoint_every;
+  options.silhouette_cameras = 2;
+  options.seed = seed;
+  return options;
+}
+
+// The largest distance between the first frames' vertices of two meshes files; -1 when their
+// frame counts differ.
+double LargestVertexDistance(const std::string& a_path, const std::string& b_path) {
+  const MeshSequence a = ReadSkeletoolMeshes(a_path), b = ReadSkeletoolMeshes(b_path);
+  if (a.frames.size() != b.frames.size() || a.frames.empty()) return -1;
+  double largest = 0;
+  for (size_t v = 0; v < a.frames[0].size(); ++v)
+    largest = std::max(largest, (a.frames[0][v] - b.frames[0][v]).norm());
+  return largest;
+}
+
+// Adapts both runs on cam02 alone into OUT.
+PoseNetAdaptationOptions AdaptOnOneView(const std::string& posenet, const std::string& defnet,
+                                        const std::string& dataset, const std::string& out,
+                                        int iterations) {
+  PoseNetAdaptationOptions adapt;
+  adapt.run = posenet;
+  adapt.defnet = defnet;
+  adapt.dataset = dataset;
+  adapt.input_camera = "cam02";
+  adapt.iterations = iterations;
+  adapt.batch = 2;
+  adapt.threads = 2;
+  adapt.out = out;
+  return adapt;
+}
+
 TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
@@ -40,17 +85,7 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   std::ostringstream progress;
   ASSERT_TRUE(TrainPoseNet(posenet, progress));
 
-  DefNetTrainingOptions options;
-  options.posenet = posenet.out;
-  options.dataset = posenet.dataset;
-  options.out = dir + "/whole";
-  options.graph_nodes = 40;
-  options.iterations = 4;
-  options.batch = 3;
-  options.threads = 2;
-  options.checkpoint_every = 2;
-  options.silhouette_cameras = 2;
-  options.seed = 3;
+  DefNetTrainingOptions options = TinyDefNetRun(posenet, dir + "/whole", 4, 2, 3);
   ASSERT_TRUE(TrainDefNet(options, progress)) << progress.str();
   for (const char* file : {"run.json", "graph.json", "posenet_poses.bin", "log.csv", "loss.png",
                            "checkpoint.pt", "defnet.pt", "crops.bin"})
@@ -140,26 +175,15 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   InferPoseNet(infer, progress);
   const DeformationSequence deformation = ReadDeformation(infer.out + "/deformation.json", nodes);
   EXPECT_EQ(deformation.frames.size(), 4u);
-  const MeshSequence a = ReadSkeletoolMeshes(dir + "/pose_only/meshes.meshes");
-  const MeshSequence b = ReadSkeletoolMeshes(infer.out + "/meshes.meshes");
-  ASSERT_EQ(a.frames.size(), b.frames.size());
-  double moved = 0;
-  for (size_t v = 0; v < a.frames[0].size(); ++v)
-    moved = std::max(moved, (a.frames[0][v] - b.frames[0][v]).norm());
+  const double moved =
+      LargestVertexDistance(dir + "/pose_only/meshes.meshes", infer.out + "/meshes.meshes");
   EXPECT_GT(moved, 0.0);
   EXPECT_LT(moved, 200.0);  // the same pose, a deformation of a few steps
   EXPECT_TRUE(ReadJsonFile(infer.out + "/report.json")["frames"].begin()->contains("defnet_ms"));
 
   // Adaptation of both networks on cam02 alone.
-  PoseNetAdaptationOptions adapt;
-  adapt.run = posenet.out;
-  adapt.defnet = options.out;
-  adapt.dataset = posenet.dataset;
-  adapt.input_camera = "cam02";
-  adapt.iterations = 2;
-  adapt.batch = 2;
-  adapt.threads = 2;
-  adapt.out = dir + "/adapted";
+  const PoseNetAdaptationOptions adapt =
+      AdaptOnOneView(posenet.out, options.out, posenet.dataset, dir + "/adapted", 2);
   ASSERT_TRUE(AdaptPoseNet(adapt, progress));
   const nlohmann::json adapted = ReadJsonFile(adapt.out + "/defnet/run.json");
   EXPECT_EQ(adapted.at("options").at("init_run"), options.out);
@@ -167,6 +191,66 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   EXPECT_EQ(adapted.at("options").at("cameras"), "cam02");
   EXPECT_EQ(adapted.at("num_nodes"), nodes);
   EXPECT_TRUE(std::filesystem::exists(adapt.out + "/defnet/defnet.pt"));
+}
+
+TEST(DefNetTraining, PoseConditionedResumesExactlyInfersAndAdapts) {
+  if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
+    GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
+  const std::string dir = testing::TempDir("defnet_pose_input");
+  PoseNetTrainingOptions posenet = testing::TinyPoseNetRun(dir, "posenet", 2);
+  posenet.mean_pose_frames = 0;
+  std::ostringstream progress;
+  ASSERT_TRUE(TrainPoseNet(posenet, progress));
+
+  const DefNetTrainingOptions plain = TinyDefNetRun(posenet, dir + "/plain", 3, 1, 5);
+  ASSERT_TRUE(TrainDefNet(plain, progress)) << progress.str();
+  DefNetTrainingOptions options = plain;
+  options.out = dir + "/whole";
+  options.pose_input = true;
+  options.pose_perturbation = 0.05;
+  std::ostringstream whole_progress;
+  ASSERT_TRUE(TrainDefNet(options, whole_progress)) << whole_progress.str();
+  EXPECT_NE(whole_progress.str().find("the pose perturbation moves the landmarks by"),
+            std::string::npos)
+      << whole_progress.str();
+  const nlohmann::json run = ReadJsonFile(options.out + "/run.json");
+  EXPECT_EQ(run.at("pose_channels"), 4);
+  EXPECT_TRUE(run.at("options").at("pose_input"));
+  EXPECT_EQ(run.at("options").at("pose_perturbation"), 0.05);
+  // Perturbed poses: the same samples give another loss than the plain run's.
+  const std::vector<std::string> whole = LossColumns(options.out + "/log.csv");
+  const std::vector<std::string> unperturbed = LossColumns(plain.out + "/log.csv");
+  ASSERT_EQ(whole.size(), 4u);
+  EXPECT_NE(whole[1], unperturbed[1]);
+
+  DefNetTrainingOptions stopped = options;
+  stopped.out = dir + "/stopped";
+  stopped.stop_after = 2;
+  EXPECT_FALSE(TrainDefNet(stopped, progress));
+  stopped.stop_after = -1;
+  ASSERT_TRUE(TrainDefNet(stopped, progress));
+  EXPECT_EQ(LossColumns(stopped.out + "/log.csv"), whole);
+  EXPECT_EQ(ReadFileToString(stopped.out + "/defnet.pt"),
+            ReadFileToString(options.out + "/defnet.pt"));
+
+  // Inference renders PoseNet's pose into the crop: meshes unlike PoseNet's alone.
+  PoseNetInferenceOptions infer{posenet.out, posenet.dataset, "cam01", "", dir + "/pose_only"};
+  InferPoseNet(infer, progress);
+  infer.out = dir + "/deformed";
+  infer.defnet = options.out;
+  InferPoseNet(infer, progress);
+  const double moved =
+      LargestVertexDistance(dir + "/pose_only/meshes.meshes", infer.out + "/meshes.meshes");
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 200.0);
+
+  // Adaptation keeps the conditioning.
+  const PoseNetAdaptationOptions adapt =
+      AdaptOnOneView(posenet.out, options.out, posenet.dataset, dir + "/adapted", 1);
+  ASSERT_TRUE(AdaptPoseNet(adapt, progress));
+  const nlohmann::json adapted = ReadJsonFile(adapt.out + "/defnet/run.json");
+  EXPECT_EQ(adapted.at("pose_channels"), 4);
+  EXPECT_EQ(adapted.at("options").at("pose_perturbation"), 0.05);
 }
 
 TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
@@ -182,6 +266,18 @@ TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--silhouette_scale"), std::string::npos) << e.what();
   }
+  options.silhouette_scale = 0.5;
+  options.pose_perturbation = -0.1;
+  try {
+    TrainDefNet(options, std::cerr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--pose_perturbation"), std::string::npos) << e.what();
+  }
+  options.pose_perturbation = 0;
+  options.pose_input = true;
+  options.posenet_on_augmented_crops = true;
+  EXPECT_THROW(TrainDefNet(options, std::cerr), Error);
 }
 
 }  // namespace
