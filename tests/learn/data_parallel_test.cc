@@ -328,10 +328,9 @@ TEST(DefNetDistributed, TwoProcessesEqualOneWithCombinedBatch) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("defnet_distributed");
-  PoseNetTrainingOptions posenet = testing::TinyPoseNetRun(dir, "posenet", 1);
-  posenet.mean_pose_frames = 0;
+  PoseNetTrainingOptions posenet;
   std::ostringstream progress;
-  ASSERT_TRUE(TrainPoseNet(posenet, progress));
+  ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "posenet", 1, progress, &posenet));
   // Coarse masks: at 0.5 the allreduce's float order, amplified by Adam's first steps, moves
   // the third loss by 0.2 %.
   const std::vector<std::string> args = {"train",

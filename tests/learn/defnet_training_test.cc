@@ -80,10 +80,9 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("defnet_training");
-  PoseNetTrainingOptions posenet = testing::TinyPoseNetRun(dir, "posenet", 3);
-  posenet.mean_pose_frames = 0;
+  PoseNetTrainingOptions posenet;
   std::ostringstream progress;
-  ASSERT_TRUE(TrainPoseNet(posenet, progress));
+  ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "posenet", 3, progress, &posenet));
 
   DefNetTrainingOptions options = TinyDefNetRun(posenet, dir + "/whole", 4, 2, 3);
   ASSERT_TRUE(TrainDefNet(options, progress)) << progress.str();
@@ -197,10 +196,9 @@ TEST(DefNetTraining, PoseConditionedResumesExactlyInfersAndAdapts) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("defnet_pose_input");
-  PoseNetTrainingOptions posenet = testing::TinyPoseNetRun(dir, "posenet", 2);
-  posenet.mean_pose_frames = 0;
+  PoseNetTrainingOptions posenet;
   std::ostringstream progress;
-  ASSERT_TRUE(TrainPoseNet(posenet, progress));
+  ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "posenet", 2, progress, &posenet));
 
   const DefNetTrainingOptions plain = TinyDefNetRun(posenet, dir + "/plain", 3, 1, 5);
   ASSERT_TRUE(TrainDefNet(plain, progress)) << progress.str();

@@ -32,10 +32,9 @@ TEST(PoseNetInference, DegenerateFramesAreHeldOrNamedAndEveryOutputIsFinite) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("posenet_inference_degenerate");
-  PoseNetTrainingOptions train = testing::TinyPoseNetRun(dir, "run", 2);
-  train.mean_pose_frames = 0;
+  PoseNetTrainingOptions train;
   std::ostringstream progress;
-  ASSERT_TRUE(TrainPoseNet(train, progress));
+  ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "run", 2, progress, &train));
   const Sequence sequence = Sequence::Open(train.dataset);
   CharacterOptions character_options;
   character_options.landmarks_path = sequence.LandmarksPath();
@@ -109,10 +108,9 @@ TEST(PoseNetInference, NoFrameWithDetectionsIsAnError) {
   if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
     GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
   const std::string dir = testing::TempDir("posenet_inference_nothing");
-  PoseNetTrainingOptions train = testing::TinyPoseNetRun(dir, "run", 1);
-  train.mean_pose_frames = 0;
+  PoseNetTrainingOptions train;
   std::ostringstream progress;
-  ASSERT_TRUE(TrainPoseNet(train, progress));
+  ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "run", 1, progress, &train));
   const Sequence sequence = Sequence::Open(train.dataset);
   WriteOpenPoseJson(sequence.KeypointsPath(1, 41), {});
   PoseNetInferenceOptions infer;

@@ -2,6 +2,7 @@
 // detection noise) and a narrow network on small crops, so a run takes seconds.
 #pragma once
 
+#include <ostream>
 #include <string>
 
 #include "learn/posenet_training.h"
@@ -21,6 +22,16 @@ inline PoseNetTrainingOptions TinyPoseNetRun(const std::string& dir, const std::
   options.iterations = iterations;
   options.threads = 2;
   return options;
+}
+
+// Trains TinyPoseNetRun(dir, out_name, iterations) with its head starting at the rest pose (no
+// mean-pose frames): the frozen PoseNet of the DefNet and inference tests. Its options go to
+// `options`; false when training stopped early.
+inline bool TrainTinyPoseNet(const std::string& dir, const std::string& out_name, int iterations,
+                             std::ostream& progress, PoseNetTrainingOptions* options) {
+  *options = TinyPoseNetRun(dir, out_name, iterations);
+  options->mean_pose_frames = 0;
+  return TrainPoseNet(*options, progress);
 }
 
 }  // namespace deepcap::testing
