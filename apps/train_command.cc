@@ -38,6 +38,14 @@ DEFINE_bool(posenet_on_augmented_crops, false,
 DEFINE_bool(pose_input, false,
             "defnet: pose-conditioned, the network also sees the posed template rendered into its "
             "crop (coverage and rest-frame position per pixel)");
+DEFINE_bool(node_head, false,
+            "defnet: each node's deformation also from the feature maps sampled where the posed "
+            "template puts that node in the crop");
+DEFINE_double(node_head_lr_scale, deepcap::DefNetTrainingOptions().node_head_lr_scale,
+              "defnet: the node head's learning rate as a multiple of --lr");
+DEFINE_string(placement, deepcap::DefNetTrainingOptions().placement,
+              "defnet: each sample's template placed by t aligned to the detections, or moved "
+              "onto the pelvis they triangulate (pelvis; AMVIoU's protocol)");
 DEFINE_double(pose_perturbation, 0,
               "defnet: Gaussian noise (rad) on each sample's regressed DOFs, t aligned again, so "
               "that a pose-conditioned DefNet learns to correct poses as wrong as on new motion");
@@ -133,6 +141,9 @@ int RunTrainDefNet() {
   options.posenet_on_augmented_crops = FLAGS_posenet_on_augmented_crops;
   options.pose_folds = FLAGS_pose_folds;
   options.pose_input = FLAGS_pose_input;
+  options.node_head = FLAGS_node_head;
+  options.placement = FLAGS_placement;
+  options.node_head_lr_scale = FLAGS_node_head_lr_scale;
   options.pose_perturbation = FLAGS_pose_perturbation;
   options.seed = FLAGS_seed < 0 ? 1 : static_cast<uint64_t>(FLAGS_seed);
   options.threads = FLAGS_threads;

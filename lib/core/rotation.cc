@@ -1,8 +1,17 @@
 #include "core/rotation.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 namespace deepcap {
+
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& covariance) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
+  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) flip(2, 2) = -1.0;
+  return svd.matrixU() * flip * svd.matrixV().transpose();
+}
 
 Eigen::Vector3d RotationMatrixToAxisAngle(const Eigen::Matrix3d& r) {
   // Via the quaternion, which is well conditioned at every angle.

@@ -70,6 +70,11 @@ Matrix3<T> EulerZYXToRotationMatrix(const T* euler) {
 // analytic Jacobians of the embedded graph's node rotations use them.
 void EulerZYXDerivatives(const double* euler, Eigen::Matrix3d derivatives[3]);
 
+// The proper rotation R maximising trace(R^T covariance), for covariance = sum_i w_i to_i from_i^T:
+// the one that best maps the from_i onto the to_i (Kabsch; the weakest axis flipped when the best
+// orthogonal map would be a reflection).
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& covariance);
+
 // Inverse of EulerZYXToRotationMatrix with b in [-pi/2, pi/2]; at gimbal lock a is set to 0.
 inline Eigen::Vector3d RotationMatrixToEulerZYX(const Eigen::Matrix3d& r) {
   const double sb = -r(2, 0);

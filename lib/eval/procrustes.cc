@@ -1,10 +1,10 @@
 #include "eval/procrustes.h"
 
 #include <Eigen/LU>
-#include <Eigen/SVD>
 #include <string>
 
 #include "core/error.h"
+#include "core/rotation.h"
 
 namespace deepcap {
 
@@ -36,13 +36,9 @@ Similarity AlignSimilarity(const std::vector<Eigen::Vector3d>& source,
     result.translation = mean_target - mean_source;
     return result;
   }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
-                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Vector3d sign(1.0, 1.0, 1.0);
-  // Flip the weakest axis when the best orthogonal map would be a reflection.
-  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) sign[2] = -1.0;
-  result.rotation = svd.matrixU() * sign.asDiagonal() * svd.matrixV().transpose();
-  result.scale = svd.singularValues().dot(sign) / source_variance;
+  result.rotation = NearestRotation(covariance);
+  // trace(R^T C): the singular values, the weakest negated where R flipped it.
+  result.scale = (result.rotation.transpose() * covariance).trace() / source_variance;
   result.translation = mean_target - result.scale * (result.rotation * mean_source);
   return result;
 }

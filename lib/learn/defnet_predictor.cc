@@ -11,6 +11,7 @@
 #include "io/json_util.h"
 #include "layers/posed_surface.h"
 #include "learn/defnet.h"
+#include "learn/node_input.h"
 #include "learn/posenet_input.h"
 #include "learn/training_checkpoint.h"
 
@@ -37,8 +38,12 @@ DefNetPredictor::DefNetPredictor(const Character& character, const std::string& 
   if (pose_channels_ != 0 && pose_channels_ != kPoseInputChannels)
     throw Error(path + ": expected pose_channels 0 or " + std::to_string(kPoseInputChannels));
   if (pose_channels_ > 0) renderer_ = std::make_unique<PoseInputRenderer>(character);
+  const std::string head = run.value("head", "global");
+  if (head != "global" && head != "nodes")
+    throw Error(path + ": expected head \"global\" or \"nodes\", found \"" + head + "\"");
+  node_head_ = head == "nodes";
   network_->net = DefNet(ParseResNetDepth(run.at("backbone")), run.at("width"), graph_.NumNodes(),
-                         pose_channels_);
+                         pose_channels_, node_head_);
   checkpoint_iteration_ = LoadRunWeights(run_dir, "defnet.pt", *network_->net);
   network_->device = torch::Device(device);
   network_->net->to(network_->device);
@@ -69,6 +74,12 @@ double DefNetPredictor::DeformAll(const Camera& camera, const std::vector<Monocu
   {
     torch::NoGradGuard no_grad;
     std::vector<torch::Tensor> inputs;
+    const int nodes = graph_.NumNodes();
+    std::vector<float> node_inputs(node_head_ ? poses.size() * nodes * kNodeInputValues : 0);
+    for (size_t p = 0; p < poses.size() && node_head_; ++p)
+      ComputeNodeInputs(graph_, poses[p]->vertices_in_world, camera,
+                        CropFromImage(poses[p]->crop_box, input_), input_,
+                        node_inputs.data() + p * nodes * kNodeInputValues);
     for (const MonocularPose* pose : poses) {
       if (!renderer_) {
         inputs.push_back(CropToInput(pose->crop));
@@ -78,7 +89,12 @@ double DefNetPredictor::DeformAll(const Camera& camera, const std::vector<Monocu
                                                   input_, pose->vertices_in_world);
       inputs.push_back(CropAndPoseToInput(pose->crop, channels));  // a copy
     }
-    out = network_->net->forward(torch::stack(inputs).to(network_->device))
+    torch::Tensor node_tensor;
+    if (node_head_)
+      node_tensor = torch::from_blob(node_inputs.data(),
+                                     {static_cast<int64_t>(poses.size()), nodes, kNodeInputValues})
+                        .to(network_->device);
+    out = network_->net->forward(torch::stack(inputs).to(network_->device), node_tensor)
               .to(torch::kCPU, torch::kDouble)
               .contiguous();
   }

@@ -2,7 +2,8 @@
 // graph, regressing the graph's A and T from the crop PoseNet saw (MonocularPose::crop), and the
 // deformed template posed as the paper's Eq. 10: world = W (deformation layer at PoseNet's DOFs
 // with A, T) + t. A pose-conditioned DefNet (learn/pose_input.h) also sees PoseNet's posed
-// template rendered into the crop. This header keeps torch out of its includes.
+// template rendered into the crop; a node head (learn/node_input.h), where PoseNet's pose puts
+// each node in it. This header keeps torch out of its includes.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,6 +33,7 @@ class DefNetPredictor {
   double crop_margin() const { return margin_; }
   const EmbeddedGraph& graph() const { return graph_; }
   int pose_channels() const { return pose_channels_; }
+  bool node_head() const { return node_head_; }
 
   // Predicts A, T from pose->crop (and, pose-conditioned, pose->vertices_in_world, the posed
   // template, seen by `camera` through pose->crop_box) and replaces pose->vertices_in_world by the
@@ -52,6 +54,7 @@ class DefNetPredictor {
   std::unique_ptr<Network> network_;
   std::unique_ptr<PoseInputRenderer> renderer_;
   int pose_channels_ = 0;
+  bool node_head_ = false;  // run.json's "head": "nodes"
   int input_ = 0;
   double margin_ = 0;
   int checkpoint_iteration_ = -1;

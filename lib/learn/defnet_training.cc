@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -28,18 +29,23 @@
 #include "learn/defnet.h"
 #include "learn/energy_bridge.h"
 #include "learn/learning_rate.h"
+#include "learn/node_input.h"
 #include "learn/pose_input.h"
 #include "learn/posenet.h"
 #include "learn/posenet_input.h"
 #include "learn/silhouette_cache.h"
 #include "learn/training_checkpoint.h"
 #include "learn/training_setup.h"
+#include "model/triangulation.h"
 #include "solve/frame_observations_io.h"
 
 namespace deepcap {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Detections of the pelvis at or below this confidence are left out of its triangulation.
+constexpr double kPelvisMinConfidence = 0.1;
 
 // Options added later are recorded only when they differ from their defaults, so runs made
 // before them still resume.
@@ -67,6 +73,9 @@ nlohmann::json OptionsToJson(const DefNetTrainingOptions& o, int world_size) {
   if (o.posenet_on_augmented_crops) j["posenet_on_augmented_crops"] = true;
   if (!o.pose_folds.empty()) j["pose_folds"] = o.pose_folds;
   if (o.pose_input) j["pose_input"] = true;
+  if (o.node_head) j["node_head"] = true;
+  if (o.placement != "detections") j["placement"] = o.placement;
+  if (o.node_head) j["node_head_lr_scale"] = o.node_head_lr_scale;
   if (o.pose_perturbation > 0) j["pose_perturbation"] = o.pose_perturbation;
   if (world_size > 1) j["world_size"] = world_size;
   return j;
@@ -87,9 +96,15 @@ void CheckOptions(const DefNetTrainingOptions& o) {
   if (!(o.silhouette_weight >= 0 && o.keypoint_graph_weight >= 0 && o.arap_weight >= 0))
     throw Error("train: expected non-negative loss weights");
   CheckLearningRateSchedule(o.lr_schedule);
+  if (o.placement != "detections" && o.placement != "pelvis")
+    throw Error("--placement: expected detections or pelvis, found '" + o.placement + "'");
+  if (o.placement == "pelvis" && o.posenet_on_augmented_crops)
+    throw Error("--posenet_on_augmented_crops: not with --placement=pelvis");
+  if (!(o.node_head_lr_scale > 0)) throw Error("--node_head_lr_scale: expected a value > 0");
   if (!(o.pose_perturbation >= 0)) throw Error("--pose_perturbation: expected a value >= 0");
-  if ((o.pose_input || o.pose_perturbation > 0) && o.posenet_on_augmented_crops)
-    throw Error("--posenet_on_augmented_crops: not with --pose_input or --pose_perturbation");
+  if ((o.pose_input || o.pose_perturbation > 0 || o.node_head) && o.posenet_on_augmented_crops)
+    throw Error(
+        "--posenet_on_augmented_crops: not with --pose_input, --pose_perturbation or --node_head");
   if (!o.pose_folds.empty() && o.posenet_on_augmented_crops)
     throw Error("--pose_folds: not with --posenet_on_augmented_crops (which poses by --posenet)");
 }
@@ -199,6 +214,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   run["num_nodes"] = nodes;
   const int pose_channels = options.pose_input ? kPoseInputChannels : 0;
   if (pose_channels > 0) run["pose_channels"] = pose_channels;
+  if (options.node_head) run["head"] = "nodes";
 
   // Data: detections, crops (PoseNet's when it has them), PoseNet's poses, small masks.
   std::vector<FrameObservations> observations;
@@ -219,9 +235,55 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
       report << " " << pose_runs[k] << " poses " << crops[k] << " crops"
              << (k + 1 < crops.size() ? "," : "\n");
   }
-  const std::vector<CropPose> poses =
+  std::vector<CropPose> poses =
       PoseNetCropPoses(pose_runs, run_of_item, character, sequence.rig(), cache, observations,
                        options.device, options.out + "/posenet_poses.bin", report);
+  // Pelvis placement: per frame, the pelvis the training cameras' detections triangulate to.
+  const int pelvis = character.landmarks.Find("pelvis");
+  std::vector<std::optional<Eigen::Vector3d>> pelvis_of_frame(frames.size());
+  if (options.placement == "pelvis") {
+    if (pelvis < 0) throw Error(sequence.LandmarksPath() + ": --placement=pelvis needs a 'pelvis'");
+    int triangulated = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      std::vector<Eigen::Vector3d> detections;
+      for (const std::vector<Eigen::Vector3d>& camera : observations[f].keypoints)
+        detections.push_back(camera[pelvis]);
+      Eigen::Vector3d p;
+      if (TriangulateDetections(sequence.rig(), detections, kPelvisMinConfidence, &p))
+        pelvis_of_frame[f] = p, ++triangulated;
+    }
+    report << "train: the pelvis triangulates in " << triangulated << "/" << frames.size()
+           << " frames (the others keep t aligned to the detections)\n";
+  }
+  // t for a crop's pose: aligned to the detections, then, by pelvis placement, moved so that the
+  // posed pelvis lands on the triangulated one.
+  auto place = [&](const CropItem& item, const Eigen::VectorXd& dofs,
+                   const RigidTransformd& world_from_model,
+                   std::vector<Eigen::Vector3d>* landmarks) {
+    std::vector<Eigen::Vector3d> own;
+    std::vector<Eigen::Vector3d>* at = landmarks ? landmarks : &own;
+    Eigen::Vector3d t = AlignedTranslation(character, dofs, world_from_model, sequence.rig(),
+                                           observations[item.frame_index].keypoints, at);
+    const std::optional<Eigen::Vector3d>& target = pelvis_of_frame[item.frame_index];
+    if (options.placement == "pelvis" && target) {
+      const Eigen::Vector3d shift = *target - (*at)[pelvis];
+      t += shift;
+      for (Eigen::Vector3d& x : *at) x += shift;
+    }
+    return t;
+  };
+  if (options.placement == "pelvis") {
+    double moved = 0;
+    for (int i : cache.valid) {
+      const CropItem& item = cache.items[i];
+      const Eigen::Vector3d t = place(
+          item, poses[i].dofs, ModelFrameOfCamera(sequence.rig().cameras[item.camera]), nullptr);
+      moved += (t - poses[i].translation).norm();
+      poses[i].translation = t;
+    }
+    report << "train: the pelvis placement moves PoseNet's poses by " << moved / cache.valid.size()
+           << " mm on average\n";
+  }
   const SilhouetteCache silhouettes(sequence, frames, options.silhouette_scale, report);
   const Rig& rig = silhouettes.rig();
   const double s = options.silhouette_scale;
@@ -237,7 +299,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
 
   torch::manual_seed(options.seed);
   DefNet net(ParseResNetDepth(posenet_options.at("backbone")), posenet_options.at("width"), nodes,
-             pose_channels);
+             pose_channels, options.node_head);
   if (fresh && group.main() && options.init_from_posenet && options.init_run.empty()) {
     net->InitialiseBackboneFrom(posenet.net->backbone());
     progress << "train: DefNet's backbone starts from " << options.posenet << "\n";
@@ -261,7 +323,12 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   std::vector<CropPose> augmented_poses(options.batch);
 
   net->to(device);
-  torch::optim::Adam optimiser(net->parameters(), torch::optim::AdamOptions(options.lr));
+  // A node head learns in a group of its own, at node_head_lr_scale times the rate.
+  std::vector<torch::optim::OptimizerParamGroup> groups = {
+      torch::optim::OptimizerParamGroup(net->OtherParameters())};
+  if (net->node_head()) groups.emplace_back(net->NodeHeadParameters());
+  const std::vector<double> group_scale = {1.0, options.node_head_lr_scale};
+  torch::optim::Adam optimiser(groups, torch::optim::AdamOptions(options.lr));
   LossWeights weights;
   // With a camera subset, each sample's silhouette term is scaled so that its expectation over
   // the subsets is the term over every camera.
@@ -321,7 +388,9 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   std::vector<cv::Mat> crops(batch);
   std::vector<cv::Matx23d> jitters(batch);
   // Pose conditioning and perturbation: each sample's pose, DOF noise and renderer.
-  const bool own_poses = options.pose_input || options.pose_perturbation > 0;
+  const bool own_poses = options.pose_input || options.pose_perturbation > 0 || options.node_head;
+  const bool posed_template = options.pose_input || options.node_head;
+  std::vector<float> node_inputs(options.node_head ? batch * nodes * kNodeInputValues : 0);
   std::vector<CropPose> sample_poses(batch);
   std::vector<std::vector<double>> noise(batch);
   std::vector<std::unique_ptr<PoseInputRenderer>> renderers;
@@ -379,25 +448,27 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
             pose.dofs = PerturbedDofs(character.skeleton, pose.dofs, posenet.regressed, noise[b]);
             std::vector<Eigen::Vector3d> before, after;  // the landmarks, first batch only
             if (done == 0)
-              AlignedTranslation(character, poses[items[b]].dofs,
-                                 batch_observations[b].world_from_model, sequence.rig(),
-                                 observations[item.frame_index].keypoints, &before);
-            pose.translation = AlignedTranslation(
-                character, pose.dofs, batch_observations[b].world_from_model, sequence.rig(),
-                observations[item.frame_index].keypoints, done == 0 ? &after : nullptr);
+              place(item, poses[items[b]].dofs, batch_observations[b].world_from_model, &before);
+            pose.translation = place(item, pose.dofs, batch_observations[b].world_from_model,
+                                     done == 0 ? &after : nullptr);
             double sum = 0;
             for (size_t m = 0; m < after.size(); ++m) sum += (after[m] - before[m]).norm();
             perturbation_mm[b] = after.empty() ? 0 : sum / after.size();
           }
 
-          if (options.pose_input) {
+          if (posed_template) {
             std::vector<Eigen::Vector3d> vertices =
                 PosedSurface(character, nullptr, pose.dofs, Eigen::Vector3d::Zero(), {}, {});
             for (Eigen::Vector3d& x : vertices)
               x = batch_observations[b].world_from_model * x + pose.translation;
-            renderers[b]->Render(sequence.rig().cameras[item.camera],
-                                 ComposeAffine(jitters[b], CropFromImage(item.box, cache.size)),
-                                 cache.size, vertices);
+            const Camera& camera = sequence.rig().cameras[item.camera];
+            const cv::Matx23d crop_from_image =
+                ComposeAffine(jitters[b], CropFromImage(item.box, cache.size));
+            if (options.pose_input)
+              renderers[b]->Render(camera, crop_from_image, cache.size, vertices);
+            if (options.node_head)
+              ComputeNodeInputs(graph, vertices, camera, crop_from_image, cache.size,
+                                node_inputs.data() + b * nodes * kNodeInputValues);
           }
         }
       });
@@ -437,10 +508,15 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     }
     const double data_seconds = SecondsSince(step_start);
     const double lr = LearningRate(options.lr_schedule, options.lr, iteration, options.iterations);
-    SetAdamLearningRate(optimiser, lr);
+    SetAdamLearningRate(optimiser, lr, group_scale);
     optimiser.zero_grad();
     auto mark = Clock::now();
-    const torch::Tensor outputs = net->forward(torch::stack(images).to(device));
+    const torch::Tensor outputs = net->forward(
+        torch::stack(images).to(device),
+        options.node_head ? torch::from_blob(node_inputs.data(), {batch, nodes, kNodeInputValues})
+                                .clone()
+                                .to(device)
+                          : torch::Tensor());
     double network_seconds = SecondsSince(mark);
     mark = Clock::now();
     BridgeResult result;

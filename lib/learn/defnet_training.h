@@ -63,6 +63,18 @@ struct DefNetTrainingOptions {
   // A pose-conditioned DefNet (learn/pose_input.h): besides the crop, the network sees the
   // undeformed template at its sample's pose rendered into the crop (geometric jitter included).
   bool pose_input = false;
+  // A node head (learn/defnet.h): each node's A and T also from the backbone's feature maps
+  // sampled where the sample's posed template puts that node in the crop (learn/node_input.h).
+  bool node_head = false;
+  // The node head's learning rate as a multiple of lr: it starts from scratch (its last layer at
+  // zero, so its first layers learn only once that one has), the backbone from PoseNet's.
+  double node_head_lr_scale = 10;
+  // Where each sample's posed template is put. "detections": t of the global alignment to the
+  // training cameras' detections (the paper's). "pelvis": then moved so that its pelvis lands on
+  // the one the training cameras' detections triangulate to, as AMVIoU's protocol puts the
+  // prediction on the true pelvis (eval/evaluation.h): DefNet then learns its deformation for the
+  // placement it is judged at.
+  std::string placement = "detections";
   // Each sample's pose is its crop's pose with seeded Gaussian noise of this standard deviation
   // (DOF units: rad) on every regressed DOF, kept within the joint limits, and t aligned again:
   // DefNet then trains under pose errors as large as PoseNet's on motion it has not seen, which

@@ -88,6 +88,7 @@ ResNetImpl::ResNetImpl(ResNetDepth depth, int width, int in_channels)
       layers_[l]->push_back(Block(in, planes, b == 0 && l > 0 ? 2 : 1, bottleneck, sync_));
       in = bottleneck ? 4 * planes : planes;
     }
+    map_channels_[l] = in;
     register_module("layer" + std::to_string(l + 1), layers_[l]);
   }
   features_ = in;
@@ -101,11 +102,16 @@ ResNetImpl::ResNetImpl(ResNetDepth depth, int width, int in_channels)
   }
 }
 
-torch::Tensor ResNetImpl::forward(torch::Tensor images) {
+std::vector<torch::Tensor> ResNetImpl::FeatureMaps(torch::Tensor images) {
   torch::Tensor x = torch::relu(SyncBatchNorm(*bn1_, conv1_(images), *sync_));
   x = torch::max_pool2d(x, 3, 2, 1);
-  for (auto& layer : layers_) x = layer->forward(x);
-  return torch::adaptive_avg_pool2d(x, {1, 1}).flatten(1);
+  std::vector<torch::Tensor> maps;
+  for (auto& layer : layers_) maps.push_back(x = layer->forward(x));
+  return maps;
+}
+
+torch::Tensor ResNetImpl::forward(torch::Tensor images) {
+  return torch::adaptive_avg_pool2d(FeatureMaps(images).back(), {1, 1}).flatten(1);
 }
 
 void ResNetImpl::SynchroniseBatchNorm(ProcessSum sum) { *sync_ = std::move(sum); }

@@ -15,6 +15,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "learn/sync_batch_norm.h"
 
@@ -29,7 +30,11 @@ class ResNetImpl final : public torch::nn::Module {
  public:
   explicit ResNetImpl(ResNetDepth depth, int width = 64, int in_channels = 3);
   torch::Tensor forward(torch::Tensor images);  // [B, in_channels, H, W] -> [B, features()]
+  // The outputs of layer1 .. layer4 ([B, map_channels(l), H / 2^(l + 2), W / 2^(l + 2)]); the
+  // last one pooled is forward's.
+  std::vector<torch::Tensor> FeatureMaps(torch::Tensor images);
   int features() const { return features_; }
+  int map_channels(int layer) const { return map_channels_[layer]; }
   // Training-mode batch norms over the processes whose statistics `sum` adds (an empty function:
   // this process's batch alone, the default). `sum` is kept and called from forward and backward.
   void SynchroniseBatchNorm(ProcessSum sum);
@@ -39,6 +44,7 @@ class ResNetImpl final : public torch::nn::Module {
   torch::nn::BatchNorm2d bn1_{nullptr};
   torch::nn::Sequential layers_[4];
   int features_ = 0;
+  int map_channels_[4] = {0, 0, 0, 0};
   std::shared_ptr<ProcessSum> sync_;  // shared with the blocks
 };
 TORCH_MODULE(ResNet);

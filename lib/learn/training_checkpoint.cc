@@ -180,9 +180,12 @@ std::vector<std::string> ReadLogRows(const std::string& log_csv, size_t keep) {
   return rows;
 }
 
-void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr) {
-  for (auto& group : optimiser.param_groups())
-    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr,
+                         const std::vector<double>& group_scale) {
+  auto& groups = optimiser.param_groups();
+  for (size_t g = 0; g < groups.size(); ++g)
+    static_cast<torch::optim::AdamOptions&>(groups[g].options())
+        .lr(lr * (g < group_scale.size() ? group_scale[g] : 1.0));
 }
 
 int ReportFailedSamples(const std::vector<std::string>& errors, int iteration,

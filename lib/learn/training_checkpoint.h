@@ -36,7 +36,9 @@ void SaveFinalModel(const std::string& path, const torch::nn::Module& model);
 // timing columns from timing.csv beside it when that file has the row.
 std::vector<std::string> ReadLogRows(const std::string& log_csv, size_t keep);
 // Sets every parameter group's Adam learning rate.
-void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr);
+// Every parameter group's rate: lr, times group_scale[g] for the groups it names.
+void SetAdamLearningRate(torch::optim::Optimizer& optimiser, double lr,
+                         const std::vector<double>& group_scale = {});
 // Reports samples the bridge left out of an iteration ("N samples left out, e.g. <error>") to
 // `progress`; returns how many there were.
 int ReportFailedSamples(const std::vector<std::string>& errors, int iteration,

@@ -171,13 +171,7 @@ void FitNodeDeformation(const Character& character, const EmbeddedGraph& graph,
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
     if (weight_sum[k] <= 0) continue;
     // Fewer than 3 vertices fix no rotation: the node only moves.
-    if (count[k] >= 3) {
-      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance[k],
-                                                  Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-      d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-      rotation = svd.matrixU() * d * svd.matrixV().transpose();
-    }
+    if (count[k] >= 3) rotation = NearestRotation(covariance[k]);
     const Eigen::Vector3d& g = graph.node_position[k];
     const Eigen::Vector3d t = to_mean[k] - g - rotation * (from_mean[k] - g);
     const Eigen::Vector3d euler = RotationMatrixToEulerZYX(rotation);

@@ -104,5 +104,23 @@ TEST(Rotation, EulerZYXDerivativesMatchJets) {
   }
 }
 
+TEST(Rotation, NearestRotationOfACovarianceIsTheRotationThatMadeIt) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> n(0, 1);
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(2.1, Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized())
+          .toRotationMatrix();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero(), mirrored = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d from(n(rng), n(rng), n(rng));
+    covariance += 0.5 * (r * from) * from.transpose();
+    mirrored += (r * from).cwiseProduct(Eigen::Vector3d(-1, 1, 1)) * from.transpose();
+  }
+  EXPECT_LT((NearestRotation(covariance) - r).norm(), 1e-9);
+  const Eigen::Matrix3d proper = NearestRotation(mirrored);  // never the reflection
+  EXPECT_NEAR(proper.determinant(), 1.0, 1e-9);
+  EXPECT_LT((proper.transpose() * proper - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace deepcap

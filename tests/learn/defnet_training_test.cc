@@ -1,7 +1,7 @@
 // DefNet's training, inference and adaptation on a tiny synthetic sequence (3 cameras, 4 frames of
 // the DDC actor) with a narrow network, small crops and a 40-node graph: the run's files, exact
-// resume, the deformed meshes of `infer --defnet`, and DefNet adapted on one view, plain and
-// pose-conditioned.
+// resume, the deformed meshes of `infer --defnet`, and DefNet adapted on one view, plain,
+// pose-conditioned and with a node head.
 #include "learn/defnet_training.h"
 
 #include <gtest/gtest.h>
@@ -58,6 +58,32 @@ double LargestVertexDistance(const std::string& a_path, const std::string& b_pat
   for (size_t v = 0; v < a.frames[0].size(); ++v)
     largest = std::max(largest, (a.frames[0][v] - b.frames[0][v]).norm());
   return largest;
+}
+
+// Trains `options` again into `out`, stopped after two iterations and resumed: the log and
+// model of the uninterrupted run.
+void ExpectExactResume(const DefNetTrainingOptions& options, const std::string& out,
+                       std::ostream& progress) {
+  DefNetTrainingOptions stopped = options;
+  stopped.out = out;
+  stopped.stop_after = 2;
+  EXPECT_FALSE(TrainDefNet(stopped, progress));
+  stopped.stop_after = -1;
+  ASSERT_TRUE(TrainDefNet(stopped, progress));
+  EXPECT_EQ(LossColumns(out + "/log.csv"), LossColumns(options.out + "/log.csv"));
+  EXPECT_EQ(ReadFileToString(out + "/defnet.pt"), ReadFileToString(options.out + "/defnet.pt"));
+}
+
+// `infer` on cam01 with PoseNet alone (DIR/pose_only) and with `defnet` (DIR/deformed): the
+// largest distance between their first frames' vertices.
+double InferenceMovesVerticesBy(const PoseNetTrainingOptions& posenet, const std::string& defnet,
+                                const std::string& dir, std::ostream& progress) {
+  PoseNetInferenceOptions infer{posenet.out, posenet.dataset, "cam01", "", dir + "/pose_only"};
+  InferPoseNet(infer, progress);
+  infer.out = dir + "/deformed";
+  infer.defnet = defnet;
+  InferPoseNet(infer, progress);
+  return LargestVertexDistance(dir + "/pose_only/meshes.meshes", infer.out + "/meshes.meshes");
 }
 
 // Adapts both runs on cam02 alone into OUT.
@@ -192,16 +218,27 @@ TEST(DefNetTraining, ResumesExactlyDeformsTheMeshesAndAdaptsOnOneView) {
   EXPECT_TRUE(std::filesystem::exists(adapt.out + "/defnet/defnet.pt"));
 }
 
-TEST(DefNetTraining, PoseConditionedResumesExactlyInfersAndAdapts) {
-  if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
-    GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
-  const std::string dir = testing::TempDir("defnet_pose_input");
+// A DefNet variant against the plain run: the tiny PoseNet run (DIR/posenet) and a plain DefNet
+// run of kIterations on it (DIR/plain, seed 5, a checkpoint every iteration), DIR named after the
+// test.
+class DefNetVariant : public ::testing::Test {
+ protected:
+  static constexpr int kIterations = 3;
+  void SetUp() override {
+    if (!std::filesystem::exists(testing::DdcPath("ddc.character")))
+      GTEST_SKIP() << "test data not found: " << testing::DdcPath("ddc.character");
+    dir = testing::TempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "posenet", 2, progress, &posenet));
+    plain = TinyDefNetRun(posenet, dir + "/plain", kIterations, 1, 5);
+    ASSERT_TRUE(TrainDefNet(plain, progress)) << progress.str();
+  }
+  std::string dir;
   PoseNetTrainingOptions posenet;
+  DefNetTrainingOptions plain;
   std::ostringstream progress;
-  ASSERT_TRUE(testing::TrainTinyPoseNet(dir, "posenet", 2, progress, &posenet));
+};
 
-  const DefNetTrainingOptions plain = TinyDefNetRun(posenet, dir + "/plain", 3, 1, 5);
-  ASSERT_TRUE(TrainDefNet(plain, progress)) << progress.str();
+TEST_F(DefNetVariant, PoseConditionedResumesExactlyInfersAndAdapts) {
   DefNetTrainingOptions options = plain;
   options.out = dir + "/whole";
   options.pose_input = true;
@@ -221,24 +258,10 @@ TEST(DefNetTraining, PoseConditionedResumesExactlyInfersAndAdapts) {
   ASSERT_EQ(whole.size(), 4u);
   EXPECT_NE(whole[1], unperturbed[1]);
 
-  DefNetTrainingOptions stopped = options;
-  stopped.out = dir + "/stopped";
-  stopped.stop_after = 2;
-  EXPECT_FALSE(TrainDefNet(stopped, progress));
-  stopped.stop_after = -1;
-  ASSERT_TRUE(TrainDefNet(stopped, progress));
-  EXPECT_EQ(LossColumns(stopped.out + "/log.csv"), whole);
-  EXPECT_EQ(ReadFileToString(stopped.out + "/defnet.pt"),
-            ReadFileToString(options.out + "/defnet.pt"));
+  ExpectExactResume(options, dir + "/stopped", progress);
 
   // Inference renders PoseNet's pose into the crop: meshes unlike PoseNet's alone.
-  PoseNetInferenceOptions infer{posenet.out, posenet.dataset, "cam01", "", dir + "/pose_only"};
-  InferPoseNet(infer, progress);
-  infer.out = dir + "/deformed";
-  infer.defnet = options.out;
-  InferPoseNet(infer, progress);
-  const double moved =
-      LargestVertexDistance(dir + "/pose_only/meshes.meshes", infer.out + "/meshes.meshes");
+  const double moved = InferenceMovesVerticesBy(posenet, options.out, dir, progress);
   EXPECT_GT(moved, 0.0);
   EXPECT_LT(moved, 200.0);
 
@@ -249,6 +272,73 @@ TEST(DefNetTraining, PoseConditionedResumesExactlyInfersAndAdapts) {
   const nlohmann::json adapted = ReadJsonFile(adapt.out + "/defnet/run.json");
   EXPECT_EQ(adapted.at("pose_channels"), 4);
   EXPECT_EQ(adapted.at("options").at("pose_perturbation"), 0.05);
+}
+
+TEST_F(DefNetVariant, NodeHeadStartsAsThePlainRunResumesExactlyInfersAndAdapts) {
+  DefNetTrainingOptions options = plain;
+  options.out = dir + "/whole";
+  options.node_head = true;
+  ASSERT_TRUE(TrainDefNet(options, progress)) << progress.str();
+  const nlohmann::json run = ReadJsonFile(options.out + "/run.json");
+  EXPECT_EQ(run.at("head"), "nodes");
+  EXPECT_TRUE(run.at("options").at("node_head"));
+  EXPECT_EQ(run.at("options").at("node_head_lr_scale"), options.node_head_lr_scale);
+  // Both heads start at the undeformed template: the same first loss, then the node head's own.
+  const std::vector<std::string> whole = LossColumns(options.out + "/log.csv");
+  const std::vector<std::string> global = LossColumns(plain.out + "/log.csv");
+  ASSERT_EQ(whole.size(), 4u);
+  EXPECT_EQ(whole[1], global[1]);
+  EXPECT_NE(whole[3], global[3]);
+
+  ExpectExactResume(options, dir + "/stopped", progress);
+
+  // Inference places the nodes by PoseNet's pose: meshes unlike PoseNet's alone.
+  const double moved = InferenceMovesVerticesBy(posenet, options.out, dir, progress);
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 200.0);
+
+  // A run.json naming an unknown head is refused, naming the file.
+  const std::string unknown = dir + "/unknown";
+  std::filesystem::copy(options.out, unknown);
+  nlohmann::json edited = run;
+  edited["head"] = "spatial";
+  WriteJsonFile(unknown + "/run.json", edited);
+  PoseNetInferenceOptions infer{posenet.out, posenet.dataset,  "cam01",
+                                "",          dir + "/refused", unknown};
+  try {
+    InferPoseNet(infer, progress);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(unknown + "/run.json"), std::string::npos) << e.what();
+  }
+
+  // Adaptation keeps the head.
+  const PoseNetAdaptationOptions adapt =
+      AdaptOnOneView(posenet.out, options.out, posenet.dataset, dir + "/adapted", 1);
+  ASSERT_TRUE(AdaptPoseNet(adapt, progress));
+  EXPECT_EQ(ReadJsonFile(adapt.out + "/defnet/run.json").at("head"), "nodes");
+}
+
+TEST_F(DefNetVariant, PelvisPlacementMovesThePosesOntoTheTriangulatedPelvis) {
+  DefNetTrainingOptions options = plain;
+  options.out = dir + "/pelvis";
+  options.placement = "pelvis";
+  std::ostringstream pelvis_progress;
+  ASSERT_TRUE(TrainDefNet(options, pelvis_progress)) << pelvis_progress.str();
+  const std::string report = pelvis_progress.str();
+  const Sequence sequence = Sequence::Open(posenet.dataset);
+  const std::string triangulated = "the pelvis triangulates in " +
+                                   std::to_string(sequence.info().frames.size()) + "/" +
+                                   std::to_string(sequence.info().frames.size()) + " frames";
+  EXPECT_NE(report.find(triangulated), std::string::npos) << report;
+  const size_t at = report.find("the pelvis placement moves PoseNet's poses by ");
+  ASSERT_NE(at, std::string::npos) << report;
+  const double moved = std::stod(report.substr(at + 46));
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 200.0);
+  EXPECT_EQ(ReadJsonFile(options.out + "/run.json").at("options").at("placement"), "pelvis");
+  // Other poses, so another first loss than the plain run's on the same samples.
+  EXPECT_NE(LossColumns(options.out + "/log.csv")[1], LossColumns(plain.out + "/log.csv")[1]);
 }
 
 TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
@@ -265,6 +355,22 @@ TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
     EXPECT_NE(std::string(e.what()).find("--silhouette_scale"), std::string::npos) << e.what();
   }
   options.silhouette_scale = 0.5;
+  options.node_head_lr_scale = 0;
+  try {
+    TrainDefNet(options, std::cerr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--node_head_lr_scale"), std::string::npos) << e.what();
+  }
+  options.node_head_lr_scale = 10;
+  options.placement = "centroid";
+  try {
+    TrainDefNet(options, std::cerr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--placement"), std::string::npos) << e.what();
+  }
+  options.placement = "detections";
   options.pose_perturbation = -0.1;
   try {
     TrainDefNet(options, std::cerr);
@@ -273,9 +379,18 @@ TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
     EXPECT_NE(std::string(e.what()).find("--pose_perturbation"), std::string::npos) << e.what();
   }
   options.pose_perturbation = 0;
-  options.pose_input = true;
   options.posenet_on_augmented_crops = true;
-  EXPECT_THROW(TrainDefNet(options, std::cerr), Error);
+  for (const bool node_head : {false, true}) {  // either needs the poses before the crops
+    options.pose_input = !node_head;
+    options.node_head = node_head;
+    try {
+      TrainDefNet(options, std::cerr);
+      FAIL() << "expected an error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("--posenet_on_augmented_crops"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace
