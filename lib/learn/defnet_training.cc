@@ -98,8 +98,6 @@ void CheckOptions(const DefNetTrainingOptions& o) {
   CheckLearningRateSchedule(o.lr_schedule);
   if (o.placement != "detections" && o.placement != "pelvis")
     throw Error("--placement: expected detections or pelvis, found '" + o.placement + "'");
-  if (o.placement == "pelvis" && o.posenet_on_augmented_crops)
-    throw Error("--posenet_on_augmented_crops: not with --placement=pelvis");
   if (!(o.node_head_lr_scale > 0)) throw Error("--node_head_lr_scale: expected a value > 0");
   if (!(o.pose_perturbation >= 0)) throw Error("--pose_perturbation: expected a value >= 0");
   if ((o.pose_input || o.pose_perturbation > 0 || o.node_head) && o.posenet_on_augmented_crops)
@@ -241,8 +239,10 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
   // Pelvis placement: per frame, the pelvis the training cameras' detections triangulate to.
   const int pelvis = character.landmarks.Find("pelvis");
   std::vector<std::optional<Eigen::Vector3d>> pelvis_of_frame(frames.size());
-  if (options.placement == "pelvis") {
-    if (pelvis < 0) throw Error(sequence.LandmarksPath() + ": --placement=pelvis needs a 'pelvis'");
+  if (options.placement == "pelvis" && pelvis < 0)
+    report << "train: " << sequence.LandmarksPath()
+           << " has no 'pelvis': the poses keep t aligned to the detections\n";
+  if (options.placement == "pelvis" && pelvis >= 0) {
     int triangulated = 0;
     for (size_t f = 0; f < frames.size(); ++f) {
       std::vector<Eigen::Vector3d> detections;
@@ -272,7 +272,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
     }
     return t;
   };
-  if (options.placement == "pelvis") {
+  if (options.placement == "pelvis" && pelvis >= 0) {
     double moved = 0;
     for (int i : cache.valid) {
       const CropItem& item = cache.items[i];
@@ -499,9 +499,7 @@ bool TrainDefNet(const DefNetTrainingOptions& options, std::ostream& progress) {
         pose.dofs = character.rest_dofs;
         for (size_t j = 0; j < posenet.regressed.size(); ++j)
           pose.dofs[posenet.regressed[j]] = o[b * posenet.regressed.size() + j];
-        pose.translation =
-            AlignedTranslation(character, pose.dofs, batch_observations[b].world_from_model,
-                               sequence.rig(), observations[item.frame_index].keypoints);
+        pose.translation = place(item, pose.dofs, batch_observations[b].world_from_model, nullptr);
         samples[b].dofs = pose.dofs.data();
         samples[b].translation = pose.translation.data();
       }

@@ -71,10 +71,12 @@ struct DefNetTrainingOptions {
   double node_head_lr_scale = 10;
   // Where each sample's posed template is put. "detections": t of the global alignment to the
   // training cameras' detections (the paper's). "pelvis": then moved so that its pelvis lands on
-  // the one the training cameras' detections triangulate to, as AMVIoU's protocol puts the
-  // prediction on the true pelvis (eval/evaluation.h): DefNet then learns its deformation for the
-  // placement it is judged at.
-  std::string placement = "detections";
+  // the one the training cameras' detections triangulate to (frames where it does not keep the
+  // first), as AMVIoU's protocol puts the prediction on the true pelvis (eval/evaluation.h):
+  // DefNet then learns its deformation for the placement it is judged at (on the DDC recipe
+  // +0.6 AMVIoU and a better surface; README). run.json records it unless "detections", the
+  // placement of runs made before the option.
+  std::string placement = "pelvis";
   // Each sample's pose is its crop's pose with seeded Gaussian noise of this standard deviation
   // (DOF units: rad) on every regressed DOF, kept within the joint limits, and t aligned again:
   // DefNet then trains under pose errors as large as PoseNet's on motion it has not seen, which

@@ -38,7 +38,7 @@ bool AdaptDefNet(const PoseNetAdaptationOptions& options, const std::string& inp
   train.arap_weight = o.at("weights").at(2);
   train.pose_input = o.value("pose_input", false);
   train.node_head = o.value("node_head", false);
-  train.placement = o.value("placement", train.placement);
+  train.placement = o.value("placement", "detections");  // runs made before the option
   train.node_head_lr_scale = o.value("node_head_lr_scale", train.node_head_lr_scale);
   train.pose_perturbation = o.value("pose_perturbation", 0.0);
   train.init_from_posenet = false;

@@ -319,25 +319,30 @@ TEST_F(DefNetVariant, NodeHeadStartsAsThePlainRunResumesExactlyInfersAndAdapts) 
   EXPECT_EQ(ReadJsonFile(adapt.out + "/defnet/run.json").at("head"), "nodes");
 }
 
-TEST_F(DefNetVariant, PelvisPlacementMovesThePosesOntoTheTriangulatedPelvis) {
-  DefNetTrainingOptions options = plain;
-  options.out = dir + "/pelvis";
-  options.placement = "pelvis";
-  std::ostringstream pelvis_progress;
-  ASSERT_TRUE(TrainDefNet(options, pelvis_progress)) << pelvis_progress.str();
-  const std::string report = pelvis_progress.str();
+TEST_F(DefNetVariant, PlacesThePosesOnTheTriangulatedPelvisUnlessAskedOtherwise) {
+  // The default, the plain run's: every frame's pelvis triangulates, and the poses move onto it.
+  const std::string report = progress.str();
   const Sequence sequence = Sequence::Open(posenet.dataset);
-  const std::string triangulated = "the pelvis triangulates in " +
-                                   std::to_string(sequence.info().frames.size()) + "/" +
-                                   std::to_string(sequence.info().frames.size()) + " frames";
-  EXPECT_NE(report.find(triangulated), std::string::npos) << report;
-  const size_t at = report.find("the pelvis placement moves PoseNet's poses by ");
+  const std::string frames = std::to_string(sequence.info().frames.size());
+  EXPECT_NE(report.find("the pelvis triangulates in " + frames + "/" + frames + " frames"),
+            std::string::npos)
+      << report;
+  const std::string moves = "the pelvis placement moves PoseNet's poses by ";
+  const size_t at = report.find(moves);
   ASSERT_NE(at, std::string::npos) << report;
-  const double moved = std::stod(report.substr(at + 46));
+  const double moved = std::stod(report.substr(at + moves.size()));
   EXPECT_GT(moved, 0.0);
   EXPECT_LT(moved, 200.0);
-  EXPECT_EQ(ReadJsonFile(options.out + "/run.json").at("options").at("placement"), "pelvis");
-  // Other poses, so another first loss than the plain run's on the same samples.
+  EXPECT_EQ(ReadJsonFile(plain.out + "/run.json").at("options").at("placement"), "pelvis");
+  // Placed by the detections alone: other poses, so another first loss on the same samples, and
+  // run.json without the key, as runs made before the option.
+  DefNetTrainingOptions options = plain;
+  options.out = dir + "/detections";
+  options.placement = "detections";
+  std::ostringstream detections_progress;
+  ASSERT_TRUE(TrainDefNet(options, detections_progress)) << detections_progress.str();
+  EXPECT_EQ(detections_progress.str().find("pelvis"), std::string::npos);
+  EXPECT_FALSE(ReadJsonFile(options.out + "/run.json").at("options").contains("placement"));
   EXPECT_NE(LossColumns(options.out + "/log.csv")[1], LossColumns(plain.out + "/log.csv")[1]);
 }
 
