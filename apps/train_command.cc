@@ -136,7 +136,10 @@ int RunTrainDefNet() {
   options.silhouette_cameras = FLAGS_silhouette_cameras;
   options.silhouette_weight = FLAGS_silhouette_weight;
   options.keypoint_graph_weight = FLAGS_keypoint_graph_weight;
-  options.arap_weight = FLAGS_arap_weight;
+  // --arap_weight is MVBL's flag too (default 0.1): DefNet's own default unless it is given.
+  options.arap_weight = gflags::GetCommandLineFlagInfoOrDie("arap_weight").is_default
+                            ? DefNetTrainingOptions().arap_weight
+                            : FLAGS_arap_weight;
   options.init_from_posenet = FLAGS_init_from_posenet;
   options.posenet_on_augmented_crops = FLAGS_posenet_on_augmented_crops;
   options.pose_folds = FLAGS_pose_folds;

@@ -49,7 +49,9 @@ struct DefNetTrainingOptions {
   // cameras / subset (its expectation is the term over all); 0: all.
   int silhouette_cameras = 4;
   double silhouette_weight = 1.0, keypoint_graph_weight = 1.0;
-  double arap_weight = 0.1;       // MVBL's (solve/mvbl.h)
+  // A third of MVBL's (solve/mvbl.h): on the DDC recipe 0.03 gains 0.3 AMVIoU over 0.1 and keeps
+  // the surface better than PoseNet's (0.01 gains 0.4 but makes it worse; README).
+  double arap_weight = 0.03;
   bool init_from_posenet = true;  // the backbone starts from PoseNet's weights
   // The frozen PoseNet's pose of each sample from the augmented crop DefNet sees (one more
   // forward pass a step), instead of its pose of the un-augmented crop computed once.
