@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/error.h"
@@ -346,56 +347,44 @@ TEST_F(DefNetVariant, PlacesThePosesOnTheTriangulatedPelvisUnlessAskedOtherwise)
   EXPECT_NE(LossColumns(options.out + "/log.csv")[1], LossColumns(plain.out + "/log.csv")[1]);
 }
 
+// `options` with `change` applied is refused before any work, by an error naming `flag`.
+void ExpectRefused(DefNetTrainingOptions options,
+                   const std::function<void(DefNetTrainingOptions*)>& change,
+                   const std::string& flag) {
+  change(&options);
+  try {
+    TrainDefNet(options, std::cerr);
+    ADD_FAILURE() << "expected an error naming " << flag;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(flag), std::string::npos) << e.what();
+  }
+}
+
 TEST(DefNetTraining, RefusesBadOptionsBeforeWork) {
   DefNetTrainingOptions options;
   options.dataset = "/nonexistent";
   options.out = testing::TempDir("defnet_refusals") + "/run";
   EXPECT_THROW(TrainDefNet(options, std::cerr), Error);  // no --posenet
   options.posenet = "/nonexistent";
-  options.silhouette_scale = 1.5;
-  try {
-    TrainDefNet(options, std::cerr);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--silhouette_scale"), std::string::npos) << e.what();
-  }
-  options.silhouette_scale = 0.5;
-  options.node_head_lr_scale = 0;
-  try {
-    TrainDefNet(options, std::cerr);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--node_head_lr_scale"), std::string::npos) << e.what();
-  }
-  options.node_head_lr_scale = 10;
-  options.placement = "centroid";
-  try {
-    TrainDefNet(options, std::cerr);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--placement"), std::string::npos) << e.what();
-  }
-  options.placement = "detections";
-  options.pose_perturbation = -0.1;
-  try {
-    TrainDefNet(options, std::cerr);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--pose_perturbation"), std::string::npos) << e.what();
-  }
-  options.pose_perturbation = 0;
-  options.posenet_on_augmented_crops = true;
-  for (const bool node_head : {false, true}) {  // either needs the poses before the crops
-    options.pose_input = !node_head;
-    options.node_head = node_head;
-    try {
-      TrainDefNet(options, std::cerr);
-      FAIL() << "expected an error";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("--posenet_on_augmented_crops"), std::string::npos)
-          << e.what();
-    }
-  }
+  using O = DefNetTrainingOptions;
+  ExpectRefused(
+      options, [](O* o) { o->silhouette_scale = 1.5; }, "--silhouette_scale");
+  ExpectRefused(
+      options, [](O* o) { o->node_head_lr_scale = 0; }, "--node_head_lr_scale");
+  ExpectRefused(
+      options, [](O* o) { o->placement = "centroid"; }, "--placement");
+  ExpectRefused(
+      options, [](O* o) { o->pose_perturbation = -0.1; }, "--pose_perturbation");
+  // Either needs the poses before the crops.
+  for (const bool node_head : {false, true})
+    ExpectRefused(
+        options,
+        [node_head](O* o) {
+          o->posenet_on_augmented_crops = true;
+          o->pose_input = !node_head;
+          o->node_head = node_head;
+        },
+        "--posenet_on_augmented_crops");
 }
 
 }  // namespace
